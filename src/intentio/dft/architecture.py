@@ -1,0 +1,292 @@
+"""The architecture: a graph of named elements and couplings, compiled into a fast stepper."""
+
+from __future__ import annotations
+
+import difflib
+import math
+import warnings
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .couplings import Coupling
+from .element import Element
+from .errors import (
+    DuplicateElementError,
+    ParameterError,
+    ShapeMismatchError,
+    UnconnectedSourceWarning,
+    UnknownElementError,
+    WiringError,
+)
+from .parameters import Parametrised, modification_stamp
+
+if TYPE_CHECKING:
+    from .recording import Recorder
+
+BACKENDS = ("numpy",)
+
+
+@dataclass(frozen=True)
+class Connection:
+    """``source`` feeds ``target`` through ``couplings`` (applied in order)."""
+
+    source: Element
+    target: Element
+    couplings: tuple[Coupling, ...] = ()
+
+    def describe(self) -> str:
+        """``'a' -> StaticGain -> 'b'``."""
+        steps = [repr(self.source.name), *(type(c).__name__ for c in self.couplings),
+                 repr(self.target.name)]
+        return " -> ".join(steps)
+
+
+class Architecture:
+    """A DFT architecture: add elements, connect them, ``run()``.
+
+    Time is in milliseconds; ``dt`` is the Euler step. All elements are updated synchronously
+    from the state of the previous step. One seeded random generator drives all noise, so the
+    same ``seed`` gives the same run, bit for bit. Parameters of any element or coupling may be
+    changed between ``run()`` calls; the architecture recompiles and keeps its state.
+    """
+
+    def __init__(self, dt: float = 1.0, seed: int | None = 0, dtype=np.float64,
+                 backend: str = "numpy", blas_threads: int | None = 1) -> None:
+        if not dt > 0:
+            raise ParameterError(f"Architecture: dt must be > 0 ms, got {dt}")
+        if backend not in BACKENDS:
+            raise ParameterError(f"Architecture: backend must be one of {BACKENDS}, got "
+                                 f"{backend!r}")
+        self._dt = float(dt)
+        self.seed = seed
+        self.dtype = np.dtype(dtype)
+        self.backend = backend
+        self.blas_threads = blas_threads
+        self._elements: dict[str, Element] = {}
+        self._connections: list[Connection] = []
+        self._recorders: list[Recorder] = []
+        self._stepper = None
+        self._structure_changed = True
+        self._compiled_stamp = -1
+        self._compiled_fingerprint: tuple[int, ...] = ()
+        self.rng = np.random.Generator(np.random.SFC64(seed))
+        self._time_base = 0.0
+        self._step_base = 0
+        self.step_count = 0
+
+    # -- building --------------------------------------------------------------------------
+    def add(self, element: Element) -> Element:
+        """Add ``element`` and return it."""
+        if not isinstance(element, Element):
+            raise WiringError(f"Architecture.add expects an element, got {element!r}")
+        if element.name in self._elements:
+            raise DuplicateElementError(
+                f"an element named '{element.name}' already exists; element names must be unique")
+        if element.architecture is not None and element.architecture is not self:
+            raise WiringError(f"element '{element.name}' already belongs to another architecture")
+        object.__setattr__(element, "architecture", self)
+        self._elements[element.name] = element
+        self._structure_changed = True
+        return element
+
+    def connect(self, source: Element | str, target: Element | str,
+                *couplings: Coupling) -> Connection:
+        """Feed ``source``'s output through ``couplings`` into ``target``; return the connection."""
+        source, target = self._resolve(source), self._resolve(target)
+        if not target.accepts_input:
+            raise WiringError(
+                f"cannot connect '{source.name}' -> '{target.name}': '{target.name}' is a "
+                f"{type(target).__name__}, which takes no input; connect into a field or preshape")
+        for c in couplings:
+            if not isinstance(c, Coupling):
+                raise WiringError(f"connection '{source.name}' -> '{target.name}': {c!r} is not "
+                                  "a coupling")
+        connection = Connection(source, target, tuple(couplings))
+        self._check_shapes(connection)
+        self._connections.append(connection)
+        self._structure_changed = True
+        return connection
+
+    def _resolve(self, item: Element | str) -> Element:
+        if isinstance(item, Element):
+            if self._elements.get(item.name) is not item:
+                raise UnknownElementError(f"element '{item.name}' is not part of this "
+                                          "architecture; add it first")
+            return item
+        return self[item]
+
+    def _check_shapes(self, connection: Connection) -> None:
+        shape = connection.source.shape
+        trail = [f"'{connection.source.name}' {shape}"]
+        for c in connection.couplings:
+            try:
+                shape = tuple(c.resolve_shape(shape, self))
+            except ShapeMismatchError as exc:
+                raise ShapeMismatchError(f"connection {connection.describe()}: {exc}") from None
+            trail.append(f"{type(c).__name__} {shape}")
+        target_shape = connection.target.shape
+        if shape != target_shape and shape != ():
+            raise ShapeMismatchError(
+                f"connection {connection.describe()}: the input arrives with shape {shape} "
+                f"({' -> '.join(trail)}) but '{connection.target.name}' has shape "
+                f"{target_shape}; add a Projection(dimension_mapping=..., output_sizes="
+                f"{target_shape}) or change the sizes")
+
+    # -- access ----------------------------------------------------------------------------
+    def __getitem__(self, name: str) -> Element:
+        try:
+            return self._elements[name]
+        except KeyError:
+            close = difflib.get_close_matches(name, list(self._elements), n=3)
+            hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+            raise UnknownElementError(f"no element named '{name}' in the architecture{hint}") \
+                from None
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._elements
+
+    def __iter__(self) -> Iterator[Element]:
+        return iter(self._elements.values())
+
+    def __len__(self) -> int:
+        return len(self._elements)
+
+    @property
+    def elements(self) -> Mapping[str, Element]:
+        """All elements by name (read-only view)."""
+        return MappingProxyType(self._elements)
+
+    @property
+    def connections(self) -> tuple[Connection, ...]:
+        """All connections in the order they were made."""
+        return tuple(self._connections)
+
+    @property
+    def dt(self) -> float:
+        """The Euler step in ms."""
+        return self._dt
+
+    @dt.setter
+    def dt(self, value: float) -> None:
+        if not value > 0:
+            raise ParameterError(f"Architecture: dt must be > 0 ms, got {value}")
+        self._rebase_time()
+        self._dt = float(value)
+        self._structure_changed = True
+
+    @property
+    def time(self) -> float:
+        """Simulated time in ms."""
+        return self._time_base + (self.step_count - self._step_base) * self._dt
+
+    def _rebase_time(self) -> None:
+        self._time_base = self.time
+        self._step_base = self.step_count
+
+    # -- compiling and running -------------------------------------------------------------
+    def _parts(self) -> Iterator[Parametrised]:
+        for element in self._elements.values():
+            yield element
+            yield from element.nested_parts()
+        for connection in self._connections:
+            for c in connection.couplings:
+                yield c
+                yield from c.nested_parts()
+
+    def _fingerprint(self) -> tuple[int, ...]:
+        return tuple(p.revision for p in self._parts())
+
+    def needs_compile(self) -> bool:
+        """True when the structure or a parameter changed since the last compile."""
+        if self._stepper is None or self._structure_changed:
+            return True
+        if modification_stamp() == self._compiled_stamp:
+            return False
+        return self._fingerprint() != self._compiled_fingerprint
+
+    def compile(self) -> None:
+        """Validate everything and build the stepper (done implicitly by ``run``)."""
+        from .stepper import NumpyStepper
+
+        for element in self._elements.values():
+            element.validate()
+        for connection in self._connections:
+            self._check_shapes(connection)
+        self._warn_unconnected()
+        _limit_threads(self.blas_threads)
+        self._stepper = NumpyStepper(self)
+        self._structure_changed = False
+        self._compiled_stamp = modification_stamp()
+        self._compiled_fingerprint = self._fingerprint()
+
+    def _warn_unconnected(self) -> None:
+        used = {c.source.name for c in self._connections}
+        for c in self._connections:
+            for coupling in c.couplings:
+                used.update(e if isinstance(e, str) else e.name
+                            for e in coupling.referenced_elements())
+        for element in self._elements.values():
+            if element.kind == "source" and element.name not in used:
+                warnings.warn(f"source '{element.name}' is connected to nothing and has no "
+                              "effect; connect it or remove it", UnconnectedSourceWarning,
+                              stacklevel=3)
+
+    def run(self, steps: int | None = None, duration: float | None = None) -> Architecture:
+        """Advance by ``steps`` Euler steps or by ``duration`` ms, from the current state."""
+        if (steps is None) == (duration is None):
+            raise ParameterError("run() needs exactly one of steps=... or duration=... (ms)")
+        if duration is not None:
+            exact = duration / self._dt
+            steps = round(exact)
+            if not math.isclose(exact, steps, rel_tol=0, abs_tol=1e-9) or steps < 0:
+                raise ParameterError(f"run(duration={duration}) is not a whole number of "
+                                     f"steps of dt={self._dt} ms; use a multiple of dt")
+        if int(steps) != steps or steps < 0:
+            raise ParameterError(f"run(steps={steps}): steps must be a non-negative integer")
+        if self.needs_compile():
+            self.compile()
+        self._stepper.run(int(steps))
+        return self
+
+    def reset(self) -> None:
+        """Return every element to its initial state, time to 0 and the generator to its seed."""
+        for element in self._elements.values():
+            if element.has_state:
+                element._activation[...] = element.initial_activation()
+            if hasattr(element, "_output") and element.kind == "field":
+                element.sigmoid.apply(element._activation, out=element._output)
+        self.rng = np.random.Generator(np.random.SFC64(self.seed))
+        self.step_count = self._step_base = 0
+        self._time_base = 0.0
+        for recorder in self._recorders:
+            recorder.clear()
+
+    def summary(self) -> str:
+        """A few lines: elements with shapes, connections, dt."""
+        lines = [f"Architecture: {len(self._elements)} elements, {len(self._connections)} "
+                 f"connections, dt = {self._dt} ms, seed = {self.seed}"]
+        for e in self._elements.values():
+            lines.append(f"  {type(e).__name__:<16} {e.name:<32} {e.shape}")
+        for c in self._connections:
+            lines.append(f"  {c.describe()}")
+        return "\n".join(lines)
+
+
+_thread_limit = None
+
+
+def _limit_threads(count: int | None) -> None:
+    """Pin BLAS to ``count`` threads once per process (two threads on a busy two-core machine
+    ran up to 1800x slower in measurements)."""
+    global _thread_limit
+    if count is None or _thread_limit is not None:
+        return
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - declared dependency
+        return
+    _thread_limit = threadpool_limits(limits=count, user_api="blas")
