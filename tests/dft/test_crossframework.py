@@ -8,7 +8,7 @@ own width rule with the study's limit.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import pytest
 from crossframework import SIGMOIDS, load_reference, simulate
@@ -19,7 +19,7 @@ SIMS = {sim["id"]: sim for sim in REFERENCE["sims"]}
 PHASES = ("with_stimulus", "without_stimulus")
 
 
-@lru_cache(maxsize=None)
+@cache
 def peaks(sim_id: str, activation: str, convention: str) -> dict[str, float]:
     return simulate(SIMS[sim_id], activation, convention, FIXED)
 

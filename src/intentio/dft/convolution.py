@@ -30,10 +30,7 @@ DENSE_LIMIT_1D = 2048  # above this a 1-D dense matrix costs more than an FFT
 
 def normalise_borders(border: str | Sequence[str], ndim: int, owner: str) -> tuple[str, ...]:
     """Expand a border spec ('zero' | 'cyclic' | one per dimension) into a per-dimension tuple."""
-    if isinstance(border, str):
-        borders = (border,) * ndim
-    else:
-        borders = tuple(border)
+    borders = (border,) * ndim if isinstance(border, str) else tuple(border)
     for b in borders:
         if b not in ("zero", "cyclic"):
             raise ValueError(f"{owner}: border must be 'zero' or 'cyclic', got {b!r}")
@@ -73,7 +70,8 @@ class ConvolutionOperator:
         self.kernels = list(kernels)
         self.dtype = dtype
         if method not in METHODS:
-            raise ValueError(f"{owner}: convolution method must be one of {METHODS}, got {method!r}")
+            raise ValueError(
+                f"{owner}: convolution method must be one of {METHODS}, got {method!r}")
         for k in self.kernels:
             if k.dimensionality != self.ndim:
                 raise KernelSizeError(

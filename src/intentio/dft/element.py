@@ -26,7 +26,8 @@ def normalise_sizes(sizes: Sequence[int] | int | None, owner: str) -> tuple[int,
     try:
         out = tuple(int(s) for s in sizes)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f"{owner}: sizes must be a sequence of integers, got {sizes!r}") from exc
+        raise ParameterError(
+            f"{owner}: sizes must be a sequence of integers, got {sizes!r}") from exc
     if any(s < 1 for s in out) or any(int(s) != s for s in sizes):
         raise ParameterError(f"{owner}: sizes must be positive integers, got {tuple(sizes)}")
     if len(out) > MAX_DIMENSIONS:

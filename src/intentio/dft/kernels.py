@@ -26,7 +26,8 @@ def _as_tuple(values, name: str, owner: str) -> tuple[float, ...]:
     try:
         return tuple(float(v) for v in values)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f"{owner}: '{name}' must be a sequence of numbers, got {values!r}") from exc
+        raise ParameterError(
+            f"{owner}: '{name}' must be a sequence of numbers, got {values!r}") from exc
 
 
 class Kernel(Parametrised):

@@ -91,7 +91,8 @@ class GaussInput(Source):
 
 
 class Boost(Source):
-    """A homogeneous input of ``strength`` while ``active`` (cedar's Boost); 0-D, added everywhere."""
+    """A homogeneous input of ``strength`` while ``active`` (cedar's Boost); 0-D, so it is
+    added everywhere in the target."""
 
     parameters = ("strength", "active")
 
