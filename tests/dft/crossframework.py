@@ -16,10 +16,14 @@ from intentio.dft import (
     NeuralField,
 )
 
-REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / \
-    "dft_crossframework_1d.json"
-SIGMOIDS = {"abssigmoid_b100": AbsSigmoid, "sigmoid_b100": ExpSigmoid,
-            "heaviside": HeavisideSigmoid}
+REFERENCE = (
+    Path(__file__).resolve().parents[3] / "shared" / "reference" / "dft_crossframework_1d.json"
+)
+SIGMOIDS = {
+    "abssigmoid_b100": AbsSigmoid,
+    "sigmoid_b100": ExpSigmoid,
+    "heaviside": HeavisideSigmoid,
+}
 
 
 def load_reference() -> dict:
@@ -54,8 +58,11 @@ def kernels_for(sim: dict, convention: str, size: int) -> list[GaussKernel]:
         range_sigma = max(k["sigma_exc"], k["sigma_inh"])
     out = []
     for amp, sigma in parts:
-        limit = (cosivina_limit(sigma, range_sigma, size) if convention == "cosivina"
-                 else cedar_fair_limit(sigma))
+        limit = (
+            cosivina_limit(sigma, range_sigma, size)
+            if convention == "cosivina"
+            else cedar_fair_limit(sigma)
+        )
         out.append(GaussKernel(amp, sigmas=(sigma,), limit=limit))
     return out
 
@@ -64,16 +71,33 @@ def simulate(sim: dict, activation: str, convention: str, fixed: dict) -> dict[s
     """Run both phases; return the final peak activation of each."""
     size = fixed["field_size"]
     arch = Architecture(dt=fixed["deltaT_ms"], seed=0)
-    field = arch.add(NeuralField(
-        "field", sizes=(size,), tau=fixed["tau_ms"], resting_level=sim["h"],
-        sigmoid=SIGMOIDS[activation](beta=fixed["sigmoid_beta"],
-                                     threshold=fixed["sigmoid_threshold"]),
-        lateral_kernels=kernels_for(sim, convention, size),
-        global_inhibition=sim["global_inhibition"], input_noise_gain=0.0, border="cyclic"))
+    field = arch.add(
+        NeuralField(
+            "field",
+            sizes=(size,),
+            tau=fixed["tau_ms"],
+            resting_level=sim["h"],
+            sigmoid=SIGMOIDS[activation](
+                beta=fixed["sigmoid_beta"], threshold=fixed["sigmoid_threshold"]
+            ),
+            lateral_kernels=kernels_for(sim, convention, size),
+            global_inhibition=sim["global_inhibition"],
+            input_noise_gain=0.0,
+            border="cyclic",
+        )
+    )
     stimuli = []
     for i, s in enumerate(sim["stimuli"]):
-        stim = arch.add(GaussInput(f"stimulus{i}", sizes=(size,), amplitude=s["amp"],
-                                   centers=(s["pos"] - 1,), sigmas=(s["sigma"],), cyclic=True))
+        stim = arch.add(
+            GaussInput(
+                f"stimulus{i}",
+                sizes=(size,),
+                amplitude=s["amp"],
+                centers=(s["pos"] - 1,),
+                sigmas=(s["sigma"],),
+                cyclic=True,
+            )
+        )
         arch.connect(stim, field)
         stimuli.append(stim)
     arch.run(steps=fixed["steps_with_stimulus"])

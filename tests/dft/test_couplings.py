@@ -31,8 +31,9 @@ def transmitted(source_shape, target_shape, *couplings, extra=()):
         e = arch.add(ExternalInput(name, sizes=shape))
         e.value = value
     # tau = dt and h = 0, no noise: after one step u equals the input exactly
-    tgt = arch.add(NeuralField("tgt", sizes=target_shape, tau=1.0, resting_level=0.0,
-                               input_noise_gain=0.0))
+    tgt = arch.add(
+        NeuralField("tgt", sizes=target_shape, tau=1.0, resting_level=0.0, input_noise_gain=0.0)
+    )
     arch.connect(src, tgt, *couplings)
     value = RNG.standard_normal(source_shape)
     src.value = value
@@ -40,8 +41,9 @@ def transmitted(source_shape, target_shape, *couplings, extra=()):
     return value, tgt.activation.copy()
 
 
-@pytest.mark.parametrize("compression,reduce", [("sum", np.sum), ("max", np.max),
-                                                ("mean", np.mean), ("min", np.min)])
+@pytest.mark.parametrize(
+    "compression,reduce", [("sum", np.sum), ("max", np.max), ("mean", np.mean), ("min", np.min)]
+)
 def test_projection_contracts(compression, reduce):
     x, got = transmitted((6, 5, 4), (4, 6), Projection((1, None, 0), (4, 6), compression))
     np.testing.assert_allclose(got, reduce(x, axis=1).T, atol=1e-14)
@@ -82,32 +84,37 @@ def test_field_convolution_with_another_elements_output():
         full = np.zeros((13, 11))
         for i in range(5):
             for j in range(4):
-                full[i:i + 9, j:j + 8] += kernel[i, j] * x
+                full[i : i + 9, j : j + 8] += kernel[i, j] * x
         return full
 
-    x, got = transmitted((9, 8), (13, 11), FieldConvolution("k", mode="full"),
-                         extra=[("k", (5, 4), k)])
+    x, got = transmitted(
+        (9, 8), (13, 11), FieldConvolution("k", mode="full"), extra=[("k", (5, 4), k)]
+    )
     np.testing.assert_allclose(got, full_convolution(x, k), atol=1e-12)
-    x, got = transmitted((9, 8), (9, 8), FieldConvolution("k", mode="same"),
-                         extra=[("k", (5, 4), k)])
+    x, got = transmitted(
+        (9, 8), (9, 8), FieldConvolution("k", mode="same"), extra=[("k", (5, 4), k)]
+    )
     np.testing.assert_allclose(got, full_convolution(x, k)[2:11, 2:10], atol=1e-12)
-    x, got = transmitted((9, 8), (13, 11), FieldConvolution("k", mode="full", flip=True),
-                         extra=[("k", (5, 4), k)])
+    x, got = transmitted(
+        (9, 8), (13, 11), FieldConvolution("k", mode="full", flip=True), extra=[("k", (5, 4), k)]
+    )
     np.testing.assert_allclose(got, full_convolution(x, k[::-1, ::-1]), atol=1e-12)
 
 
 def test_field_convolution_cyclic_same():
     k = RNG.standard_normal(5)
-    x, got = transmitted((12,), (12,), FieldConvolution("k", border="cyclic"),
-                         extra=[("k", (5,), k)])
+    x, got = transmitted(
+        (12,), (12,), FieldConvolution("k", border="cyclic"), extra=[("k", (5,), k)]
+    )
     expected = sum(w * np.roll(x, r - 2) for r, w in enumerate(k))
     np.testing.assert_allclose(got, expected, atol=1e-12)
 
 
 def test_component_multiply():
     other = RNG.standard_normal((3, 5))
-    x, got = transmitted((3, 5), (3, 5), ComponentMultiply("other"),
-                         extra=[("other", (3, 5), other)])
+    x, got = transmitted(
+        (3, 5), (3, 5), ComponentMultiply("other"), extra=[("other", (3, 5), other)]
+    )
     np.testing.assert_allclose(got, x * other, atol=1e-14)
 
 

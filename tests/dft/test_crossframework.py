@@ -27,7 +27,12 @@ def peaks(sim_id: str, activation: str, convention: str) -> dict[str, float]:
 def test_reference_has_all_simulations():
     assert len(SIMS) == 100
     assert {s["type"] for s in SIMS.values()} == {
-        "detection", "selection", "memory", "insufficient", "multi_peak"}
+        "detection",
+        "selection",
+        "memory",
+        "insufficient",
+        "multi_peak",
+    }
 
 
 @pytest.mark.parametrize("phase", PHASES)

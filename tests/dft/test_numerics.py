@@ -20,8 +20,9 @@ from intentio.dft.convolution import ConvolutionOperator
 def test_stationary_noise_std_matches_cedar_scaling(dt):
     tau, q = 100.0, 2.0
     arch = Architecture(dt=dt, seed=11)
-    field = arch.add(NeuralField("f", sizes=(4000,), tau=tau, resting_level=-5.0,
-                                 input_noise_gain=q))
+    field = arch.add(
+        NeuralField("f", sizes=(4000,), tau=tau, resting_level=-5.0, input_noise_gain=q)
+    )
     arch.run(duration=10 * tau)  # burn in
     samples = []
     for _ in range(40):
@@ -33,8 +34,16 @@ def test_stationary_noise_std_matches_cedar_scaling(dt):
 
 def test_euler_step_is_cedars():
     arch = Architecture(dt=2.0, seed=0)
-    field = arch.add(NeuralField("f", sizes=(3,), tau=10.0, resting_level=-1.0,
-                                 input_noise_gain=0.0, global_inhibition=-0.5))
+    field = arch.add(
+        NeuralField(
+            "f",
+            sizes=(3,),
+            tau=10.0,
+            resting_level=-1.0,
+            input_noise_gain=0.0,
+            global_inhibition=-0.5,
+        )
+    )
     ext = arch.add(ExternalInput("ext", sizes=(3,)))
     ext >> field
     ext.value = [0.0, 2.0, 4.0]
@@ -53,9 +62,11 @@ CASES = [((61,), 3.0), ((40, 33), 2.5), ((14, 15, 16), 1.3)]
 @pytest.mark.parametrize("border", ["zero", "cyclic"])
 def test_fft_and_direct_lateral_paths_agree(shape, sigma, border):
     ndim = len(shape)
-    kernels = [GaussKernel(5.0, sigmas=(sigma,) * ndim, shifts=(1.0,) * ndim),
-               GaussKernel(-2.0, sigmas=(sigma * 1.7,) * ndim, limit=3.0),
-               BoxKernel(0.3, widths=(4,) * ndim)]
+    kernels = [
+        GaussKernel(5.0, sigmas=(sigma,) * ndim, shifts=(1.0,) * ndim),
+        GaussKernel(-2.0, sigmas=(sigma * 1.7,) * ndim, limit=3.0),
+        BoxKernel(0.3, widths=(4,) * ndim),
+    ]
     x = np.random.default_rng(0).standard_normal((3, *shape))
     results = {}
     methods = ["fft", "direct"] + (["dense"] if ndim == 1 else [])
@@ -90,8 +101,9 @@ def test_cedar_kernel_width_rule():
     np.testing.assert_allclose(k.factors()[1].sum(), 1.0)
     assert GaussKernel(1.0, sigmas=(0.0,)).widths() == (1,)
     # shifted kernel moves activation towards higher indices
-    op = ConvolutionOperator((30,), [GaussKernel(1.0, sigmas=(1.0,), shifts=(2.0,),
-                                                 limit=9.0)], ("zero",))
+    op = ConvolutionOperator(
+        (30,), [GaussKernel(1.0, sigmas=(1.0,), shifts=(2.0,), limit=9.0)], ("zero",)
+    )
     x = np.zeros((1, 30))
     x[0, 10] = 1.0
     assert int(np.argmax(op.apply(x, np.empty_like(x)))) == 12
@@ -125,15 +137,22 @@ def test_preshape_builds_and_decays_like_the_closed_form():
     arch.run(steps=steps)
     off = 0.5 * (1 + 1000 * -0.5 / (1 + 1000 * 0.5))
     decay = 1 - dt / tau_decay * (1 - off) - dt / tau_build * off
-    assert trace.activation[0] == pytest.approx(start * decay ** steps, rel=1e-12)
+    assert trace.activation[0] == pytest.approx(start * decay**steps, rel=1e-12)
 
 
 def test_float32_runs_close_to_float64():
     results = []
     for dtype in (np.float64, np.float32):
         arch = Architecture(dt=1.0, seed=0, dtype=dtype)
-        f = arch.add(NeuralField("f", sizes=(50, 40), tau=20.0, input_noise_gain=0.0,
-                                 lateral_kernels=[GaussKernel(8.0, sigmas=(3, 3))]))
+        f = arch.add(
+            NeuralField(
+                "f",
+                sizes=(50, 40),
+                tau=20.0,
+                input_noise_gain=0.0,
+                lateral_kernels=[GaussKernel(8.0, sigmas=(3, 3))],
+            )
+        )
         ext = arch.add(ExternalInput("x", sizes=(50, 40)))
         ext >> f
         ext.value = np.add.outer(np.linspace(0, 6, 50), np.zeros(40))

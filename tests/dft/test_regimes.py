@@ -89,8 +89,9 @@ def test_stabilised_field_forgets_but_memory_field_remembers():
 def test_boost_lifts_a_preshaped_location_through_threshold(boost_on):
     arch = Architecture(dt=1.0, seed=0)
     field = arch.add(regime_field("field", "detection", noise=0.2))
-    preshape = arch.add(GaussInput("preshape", sizes=(100,), amplitude=2.0, centers=(30,),
-                                   sigmas=(5,)))
+    preshape = arch.add(
+        GaussInput("preshape", sizes=(100,), amplitude=2.0, centers=(30,), sigmas=(5,))
+    )
     boost = arch.add(Boost("boost", strength=3.5, active=boost_on))
     preshape >> field
     boost >> field
@@ -110,9 +111,15 @@ def test_node_with_self_excitation_is_bistable():
     from intentio.dft import GaussKernel, TimedBoost
 
     arch = Architecture(dt=1.0, seed=0)
-    node = arch.add(NeuralField("node", tau=20.0, resting_level=-2.0,
-                                lateral_kernels=GaussKernel(4.0, sigmas=()),
-                                input_noise_gain=0.0))
+    node = arch.add(
+        NeuralField(
+            "node",
+            tau=20.0,
+            resting_level=-2.0,
+            lateral_kernels=GaussKernel(4.0, sigmas=()),
+            input_noise_gain=0.0,
+        )
+    )
     kick = arch.add(TimedBoost("kick", strength=3.0, start=50.0, end=150.0))
     kick >> node
     arch.run(duration=40.0)

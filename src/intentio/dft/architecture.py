@@ -40,8 +40,11 @@ class Connection:
 
     def describe(self) -> str:
         """``'a' -> StaticGain -> 'b'``."""
-        steps = [repr(self.source.name), *(type(c).__name__ for c in self.couplings),
-                 repr(self.target.name)]
+        steps = [
+            repr(self.source.name),
+            *(type(c).__name__ for c in self.couplings),
+            repr(self.target.name),
+        ]
         return " -> ".join(steps)
 
 
@@ -54,13 +57,20 @@ class Architecture:
     changed between ``run()`` calls; the architecture recompiles and keeps its state.
     """
 
-    def __init__(self, dt: float = 1.0, seed: int | None = 0, dtype=np.float64,
-                 backend: str = "numpy", blas_threads: int | None = 1) -> None:
+    def __init__(
+        self,
+        dt: float = 1.0,
+        seed: int | None = 0,
+        dtype=np.float64,
+        backend: str = "numpy",
+        blas_threads: int | None = 1,
+    ) -> None:
         if not dt > 0:
             raise ParameterError(f"Architecture: dt must be > 0 ms, got {dt}")
         if backend not in BACKENDS:
-            raise ParameterError(f"Architecture: backend must be one of {BACKENDS}, got "
-                                 f"{backend!r}")
+            raise ParameterError(
+                f"Architecture: backend must be one of {BACKENDS}, got {backend!r}"
+            )
         self._dt = float(dt)
         self.seed = seed
         self.dtype = np.dtype(dtype)
@@ -85,7 +95,8 @@ class Architecture:
             raise WiringError(f"Architecture.add expects an element, got {element!r}")
         if element.name in self._elements:
             raise DuplicateElementError(
-                f"an element named '{element.name}' already exists; element names must be unique")
+                f"an element named '{element.name}' already exists; element names must be unique"
+            )
         if element.architecture is not None and element.architecture is not self:
             raise WiringError(f"element '{element.name}' already belongs to another architecture")
         object.__setattr__(element, "architecture", self)
@@ -93,18 +104,21 @@ class Architecture:
         self._structure_changed = True
         return element
 
-    def connect(self, source: Element | str, target: Element | str,
-                *couplings: Coupling) -> Connection:
+    def connect(
+        self, source: Element | str, target: Element | str, *couplings: Coupling
+    ) -> Connection:
         """Feed ``source``'s output through ``couplings`` into ``target``; return the connection."""
         source, target = self._resolve(source), self._resolve(target)
         if not target.accepts_input:
             raise WiringError(
                 f"cannot connect '{source.name}' -> '{target.name}': '{target.name}' is a "
-                f"{type(target).__name__}, which takes no input; connect into a field or preshape")
+                f"{type(target).__name__}, which takes no input; connect into a field or preshape"
+            )
         for c in couplings:
             if not isinstance(c, Coupling):
-                raise WiringError(f"connection '{source.name}' -> '{target.name}': {c!r} is not "
-                                  "a coupling")
+                raise WiringError(
+                    f"connection '{source.name}' -> '{target.name}': {c!r} is not a coupling"
+                )
         connection = Connection(source, target, tuple(couplings))
         self._check_shapes(connection)
         self._connections.append(connection)
@@ -114,8 +128,9 @@ class Architecture:
     def _resolve(self, item: Element | str) -> Element:
         if isinstance(item, Element):
             if self._elements.get(item.name) is not item:
-                raise UnknownElementError(f"element '{item.name}' is not part of this "
-                                          "architecture; add it first")
+                raise UnknownElementError(
+                    f"element '{item.name}' is not part of this architecture; add it first"
+                )
             return item
         return self[item]
 
@@ -134,7 +149,8 @@ class Architecture:
                 f"connection {connection.describe()}: the input arrives with shape {shape} "
                 f"({' -> '.join(trail)}) but '{connection.target.name}' has shape "
                 f"{target_shape}; add a Projection(dimension_mapping=..., output_sizes="
-                f"{target_shape}) or change the sizes")
+                f"{target_shape}) or change the sizes"
+            )
 
     # -- access ----------------------------------------------------------------------------
     def __getitem__(self, name: str) -> Element:
@@ -143,8 +159,9 @@ class Architecture:
         except KeyError:
             close = difflib.get_close_matches(name, list(self._elements), n=3)
             hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-            raise UnknownElementError(f"no element named '{name}' in the architecture{hint}") \
-                from None
+            raise UnknownElementError(
+                f"no element named '{name}' in the architecture{hint}"
+            ) from None
 
     def __contains__(self, name: object) -> bool:
         return name in self._elements
@@ -227,13 +244,17 @@ class Architecture:
         used = {c.source.name for c in self._connections}
         for c in self._connections:
             for coupling in c.couplings:
-                used.update(e if isinstance(e, str) else e.name
-                            for e in coupling.referenced_elements())
+                used.update(
+                    e if isinstance(e, str) else e.name for e in coupling.referenced_elements()
+                )
         for element in self._elements.values():
             if element.kind == "source" and element.name not in used:
-                warnings.warn(f"source '{element.name}' is connected to nothing and has no "
-                              "effect; connect it or remove it", UnconnectedSourceWarning,
-                              stacklevel=3)
+                warnings.warn(
+                    f"source '{element.name}' is connected to nothing and has no "
+                    "effect; connect it or remove it",
+                    UnconnectedSourceWarning,
+                    stacklevel=3,
+                )
 
     def run(self, steps: int | None = None, duration: float | None = None) -> Architecture:
         """Advance by ``steps`` Euler steps or by ``duration`` ms, from the current state."""
@@ -243,8 +264,10 @@ class Architecture:
             exact = duration / self._dt
             steps = round(exact)
             if not math.isclose(exact, steps, rel_tol=0, abs_tol=1e-9) or steps < 0:
-                raise ParameterError(f"run(duration={duration}) is not a whole number of "
-                                     f"steps of dt={self._dt} ms; use a multiple of dt")
+                raise ParameterError(
+                    f"run(duration={duration}) is not a whole number of "
+                    f"steps of dt={self._dt} ms; use a multiple of dt"
+                )
         if int(steps) != steps or steps < 0:
             raise ParameterError(f"run(steps={steps}): steps must be a non-negative integer")
         if self.needs_compile():
@@ -267,8 +290,10 @@ class Architecture:
 
     def summary(self) -> str:
         """A few lines: elements with shapes, connections, dt."""
-        lines = [f"Architecture: {len(self._elements)} elements, {len(self._connections)} "
-                 f"connections, dt = {self._dt} ms, seed = {self.seed}"]
+        lines = [
+            f"Architecture: {len(self._elements)} elements, {len(self._connections)} "
+            f"connections, dt = {self._dt} ms, seed = {self.seed}"
+        ]
         for e in self._elements.values():
             lines.append(f"  {type(e).__name__:<16} {e.name:<32} {e.shape}")
         for c in self._connections:

@@ -36,7 +36,8 @@ def normalise_borders(border: str | Sequence[str], ndim: int, owner: str) -> tup
             raise ValueError(f"{owner}: border must be 'zero' or 'cyclic', got {b!r}")
     if len(borders) != ndim:
         raise ValueError(
-            f"{owner}: {len(borders)} borders given for a {ndim}-D field; give one per dimension")
+            f"{owner}: {len(borders)} borders given for a {ndim}-D field; give one per dimension"
+        )
     return borders
 
 
@@ -53,8 +54,9 @@ def combine(kernels: Sequence[Kernel], ndim: int) -> tuple[np.ndarray, tuple[int
             right[d] = max(right[d], dense.shape[d] - anchors[d] - 1)
     total = np.zeros([left[d] + right[d] + 1 for d in range(ndim)])
     for dense, anchors in parts:
-        index = tuple(slice(left[d] - anchors[d], left[d] - anchors[d] + dense.shape[d])
-                      for d in range(ndim))
+        index = tuple(
+            slice(left[d] - anchors[d], left[d] - anchors[d] + dense.shape[d]) for d in range(ndim)
+        )
         total[index] += dense
     return total, tuple(left)
 
@@ -62,8 +64,15 @@ def combine(kernels: Sequence[Kernel], ndim: int) -> tuple[np.ndarray, tuple[int
 class ConvolutionOperator:
     """Convolution of a stack ``(n, *shape)`` with a fixed sum of kernels (see module doc)."""
 
-    def __init__(self, shape: tuple[int, ...], kernels: Sequence[Kernel], borders: tuple[str, ...],
-                 method: str = "auto", owner: str = "field", dtype=np.float64) -> None:
+    def __init__(
+        self,
+        shape: tuple[int, ...],
+        kernels: Sequence[Kernel],
+        borders: tuple[str, ...],
+        method: str = "auto",
+        owner: str = "field",
+        dtype=np.float64,
+    ) -> None:
         self.shape = tuple(shape)
         self.ndim = len(shape)
         self.borders = borders
@@ -71,19 +80,22 @@ class ConvolutionOperator:
         self.dtype = dtype
         if method not in METHODS:
             raise ValueError(
-                f"{owner}: convolution method must be one of {METHODS}, got {method!r}")
+                f"{owner}: convolution method must be one of {METHODS}, got {method!r}"
+            )
         for k in self.kernels:
             if k.dimensionality != self.ndim:
                 raise KernelSizeError(
                     f"{owner}: a {k.dimensionality}-D {type(k).__name__} cannot act on a "
-                    f"{self.ndim}-D field of shape {self.shape}; give it {self.ndim} sigmas/widths")
+                    f"{self.ndim}-D field of shape {self.shape}; give it {self.ndim} sigmas/widths"
+                )
             for d, (size, border) in enumerate(zip(k.sizes, borders)):
                 if border == "zero" and size > shape[d]:
                     raise KernelSizeError(
                         f"{owner}: {type(k).__name__} {k.sizes} is wider than the field "
                         f"{self.shape} along dimension {d} ({size} > {shape[d]} samples) with a "
                         "zero border; lower the kernel's sigma or limit, enlarge the field, or "
-                        "use border='cyclic'")
+                        "use border='cyclic'"
+                    )
         self.kernel, self.anchor = combine(self.kernels, self.ndim)
         if method == "auto":
             if all(s == 1 for s in self.kernel.shape):
@@ -126,8 +138,13 @@ class ConvolutionOperator:
                 lengths.append(scipy.fft.next_fast_len(n + max(a, w - 1 - a), real=True))
             self._crop.append(slice(0, n))
         wrapped = np.zeros(lengths)
-        grids = np.meshgrid(*[(np.arange(self.kernel.shape[d]) - self.anchor[d]) % lengths[d]
-                              for d in range(self.ndim)], indexing="ij")
+        grids = np.meshgrid(
+            *[
+                (np.arange(self.kernel.shape[d]) - self.anchor[d]) % lengths[d]
+                for d in range(self.ndim)
+            ],
+            indexing="ij",
+        )
         np.add.at(wrapped, tuple(grids), self.kernel)
         self.fft_lengths = tuple(lengths)
         self.fft_axes = tuple(range(1, self.ndim + 1))
@@ -164,7 +181,8 @@ class ConvolutionOperator:
             for passes in self._passes:
                 y = stack
                 for axis, factor, mode, origin in passes:
-                    y = scipy.ndimage.convolve1d(y, factor, axis=axis, mode=mode, cval=0.0,
-                                                 origin=origin)
+                    y = scipy.ndimage.convolve1d(
+                        y, factor, axis=axis, mode=mode, cval=0.0, origin=origin
+                    )
                 out += y
         return out

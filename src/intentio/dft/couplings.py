@@ -34,8 +34,9 @@ class Coupling(Parametrised):
         """The shape this coupling produces from ``input_shape`` (raises ShapeMismatchError)."""
         raise NotImplementedError
 
-    def resolve_shape(self, input_shape: tuple[int, ...], architecture: Architecture
-                      ) -> tuple[int, ...]:
+    def resolve_shape(
+        self, input_shape: tuple[int, ...], architecture: Architecture
+    ) -> tuple[int, ...]:
         """Like :meth:`output_shape`, for couplings that also look at other elements."""
         return self.output_shape(input_shape)
 
@@ -83,31 +84,41 @@ class Projection(Coupling):
 
     parameters = ("dimension_mapping", "output_sizes", "compression")
 
-    def __init__(self, dimension_mapping: Sequence[int | None], output_sizes: Sequence[int],
-                 compression: str = "sum") -> None:
-        self.dimension_mapping = tuple(None if m is None or int(m) == DROPPED else int(m)
-                                       for m in dimension_mapping)
+    def __init__(
+        self,
+        dimension_mapping: Sequence[int | None],
+        output_sizes: Sequence[int],
+        compression: str = "sum",
+    ) -> None:
+        self.dimension_mapping = tuple(
+            None if m is None or int(m) == DROPPED else int(m) for m in dimension_mapping
+        )
         self.output_sizes = tuple(int(s) for s in output_sizes)
         self.compression = str(compression).lower()
         if self.compression not in COMPRESSIONS:
-            raise ParameterError(f"Projection: compression must be one of "
-                                 f"{sorted(COMPRESSIONS)}, got {compression!r}")
+            raise ParameterError(
+                f"Projection: compression must be one of "
+                f"{sorted(COMPRESSIONS)}, got {compression!r}"
+            )
         kept = [m for m in self.dimension_mapping if m is not None]
         if len(set(kept)) != len(kept) or any(m < 0 or m >= len(self.output_sizes) for m in kept):
             raise ParameterError(
                 f"Projection: dimension_mapping {self.dimension_mapping} must send input "
-                f"dimensions to distinct output dimensions in 0..{len(self.output_sizes) - 1}")
+                f"dimensions to distinct output dimensions in 0..{len(self.output_sizes) - 1}"
+            )
 
     def output_shape(self, input_shape):
         if len(input_shape) != len(self.dimension_mapping):
             raise ShapeMismatchError(
                 f"Projection: dimension_mapping has {len(self.dimension_mapping)} entries but the "
-                f"input is {len(input_shape)}-D {input_shape}; give one entry per input dimension")
+                f"input is {len(input_shape)}-D {input_shape}; give one entry per input dimension"
+            )
         for i, m in enumerate(self.dimension_mapping):
             if m is not None and input_shape[i] != self.output_sizes[m]:
                 raise ShapeMismatchError(
                     f"Projection: input dimension {i} has {input_shape[i]} samples but output "
-                    f"dimension {m} has {self.output_sizes[m]}; use matching sizes")
+                    f"dimension {m} has {self.output_sizes[m]}; use matching sizes"
+                )
         return self.output_sizes
 
     def build(self, input_shape, architecture, dtype):
@@ -138,8 +149,12 @@ class Convolution(Coupling):
 
     parameters = ("kernels", "border", "method")
 
-    def __init__(self, kernels: Sequence[Kernel] | Kernel, border: str | Sequence[str] = "zero",
-                 method: str = "auto") -> None:
+    def __init__(
+        self,
+        kernels: Sequence[Kernel] | Kernel,
+        border: str | Sequence[str] = "zero",
+        method: str = "auto",
+    ) -> None:
         self.kernels = (kernels,) if isinstance(kernels, Kernel) else tuple(kernels)
         self.border = border
         self.method = method
@@ -152,8 +167,14 @@ class Convolution(Coupling):
 
     def build(self, input_shape, architecture, dtype):
         borders = normalise_borders(self.border, len(input_shape), "Convolution")
-        op = ConvolutionOperator(input_shape, self.kernels, borders, self.method,
-                                 owner="Convolution coupling", dtype=dtype)
+        op = ConvolutionOperator(
+            input_shape,
+            self.kernels,
+            borders,
+            self.method,
+            owner="Convolution coupling",
+            dtype=dtype,
+        )
         buffer = np.empty((1, *input_shape), dtype=dtype)
         result = buffer[0]
 
@@ -186,8 +207,9 @@ class FieldConvolution(_ReadsElement):
 
     parameters = ("kernel", "mode", "flip", "border")
 
-    def __init__(self, kernel: str | Element, mode: str = "same", flip: bool = False,
-                 border: str = "zero") -> None:
+    def __init__(
+        self, kernel: str | Element, mode: str = "same", flip: bool = False, border: str = "zero"
+    ) -> None:
         self.kernel = kernel if isinstance(kernel, str) else kernel.name
         if mode not in ("same", "full"):
             raise ParameterError(f"FieldConvolution: mode must be 'same' or 'full', got {mode!r}")
@@ -203,7 +225,8 @@ class FieldConvolution(_ReadsElement):
             raise ShapeMismatchError(
                 f"FieldConvolution: kernel element '{self.kernel}' is {len(kernel_shape)}-D "
                 f"{kernel_shape} but the input is {len(input_shape)}-D {input_shape}; "
-                "use elements of equal dimensionality")
+                "use elements of equal dimensionality"
+            )
         if self.mode == "same":
             return input_shape
         return tuple(n + m - 1 for n, m in zip(input_shape, kernel_shape))
@@ -211,8 +234,10 @@ class FieldConvolution(_ReadsElement):
     def output_shape(self, input_shape):
         if self.mode == "same":
             return input_shape
-        raise ShapeMismatchError("FieldConvolution(mode='full') needs its kernel element's shape; "
-                                 "use resolve_shape(input_shape, architecture)")
+        raise ShapeMismatchError(
+            "FieldConvolution(mode='full') needs its kernel element's shape; "
+            "use resolve_shape(input_shape, architecture)"
+        )
 
     def resolve_shape(self, input_shape, architecture):
         return self.shape_with(input_shape, self._resolve(architecture).shape)
@@ -226,8 +251,9 @@ class FieldConvolution(_ReadsElement):
         if self.border == "cyclic":
             lengths = input_shape
         else:
-            lengths = tuple(scipy.fft.next_fast_len(n + m - 1, real=True)
-                            for n, m in zip(input_shape, kshape))
+            lengths = tuple(
+                scipy.fft.next_fast_len(n + m - 1, real=True) for n, m in zip(input_shape, kshape)
+            )
         if self.mode == "full":
             crop = tuple(slice(0, n + m - 1) for n, m in zip(input_shape, kshape))
         elif self.border == "cyclic":
@@ -237,8 +263,14 @@ class FieldConvolution(_ReadsElement):
         flip = self.flip
         cyclic = self.border == "cyclic"
         wrapped = np.zeros(lengths, dtype=dtype)
-        grids = np.meshgrid(*[(np.arange(m) - a) % n for m, a, n in zip(kshape, anchors, lengths)],
-                            indexing="ij") if cyclic else None
+        grids = (
+            np.meshgrid(
+                *[(np.arange(m) - a) % n for m, a, n in zip(kshape, anchors, lengths)],
+                indexing="ij",
+            )
+            if cyclic
+            else None
+        )
 
         def apply(x):
             k = kernel_element.output
@@ -273,7 +305,8 @@ class ComponentMultiply(_ReadsElement):
         if other.shape not in ((), input_shape):
             raise ShapeMismatchError(
                 f"ComponentMultiply: element '{self.other}' has shape {other.shape} but the input "
-                f"has shape {input_shape}; multiply arrays of equal shape or by a node")
+                f"has shape {input_shape}; multiply arrays of equal shape or by a node"
+            )
         buffer = np.empty(input_shape, dtype=dtype)
 
         def apply(x):
@@ -295,8 +328,9 @@ class Flip(Coupling):
 
     def output_shape(self, input_shape):
         if any(d < 0 or d >= len(input_shape) for d in self.dims):
-            raise ShapeMismatchError(f"Flip: dims {self.dims} do not exist in a "
-                                     f"{len(input_shape)}-D input {input_shape}")
+            raise ShapeMismatchError(
+                f"Flip: dims {self.dims} do not exist in a {len(input_shape)}-D input {input_shape}"
+            )
         return input_shape
 
     def build(self, input_shape, architecture, dtype):
@@ -316,18 +350,24 @@ class WeightMatrix(Coupling):
 
     def __init__(self, matrix, output_sizes: Sequence[int] | None = None) -> None:
         self.matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
-        self.output_sizes = (tuple(int(s) for s in output_sizes) if output_sizes is not None
-                             else (self.matrix.shape[0],))
+        self.output_sizes = (
+            tuple(int(s) for s in output_sizes)
+            if output_sizes is not None
+            else (self.matrix.shape[0],)
+        )
         if int(np.prod(self.output_sizes)) != self.matrix.shape[0]:
-            raise ParameterError(f"WeightMatrix: {self.matrix.shape[0]} rows cannot fill output "
-                                 f"sizes {self.output_sizes}")
+            raise ParameterError(
+                f"WeightMatrix: {self.matrix.shape[0]} rows cannot fill output "
+                f"sizes {self.output_sizes}"
+            )
 
     def output_shape(self, input_shape):
         n = int(np.prod(input_shape))
         if n != self.matrix.shape[1]:
             raise ShapeMismatchError(
                 f"WeightMatrix: the matrix has {self.matrix.shape[1]} columns but the input "
-                f"{input_shape} has {n} samples; give a matrix of shape (outputs, {n})")
+                f"{input_shape} has {n} samples; give a matrix of shape (outputs, {n})"
+            )
         return self.output_sizes
 
     def build(self, input_shape, architecture, dtype):

@@ -25,16 +25,24 @@ REGIMES = {
 }
 
 
-def regime_field(name: str, regime: str, size: int = SIZE, noise: float = 1.0,
-                 tau: float = TAU) -> NeuralField:
+def regime_field(
+    name: str, regime: str, size: int = SIZE, noise: float = 1.0, tau: float = TAU
+) -> NeuralField:
     """A 1-D field with the interaction preset of ``regime`` (see :data:`REGIMES`)."""
     c_exc, c_inh, c_glob = REGIMES[regime]
     kernels = [GaussKernel(c_exc, sigmas=(5.0,))]
     if c_inh:
         kernels.append(GaussKernel(-c_inh, sigmas=(10.0,)))
-    return NeuralField(name, sizes=(size,), tau=tau, resting_level=-5.0,
-                       sigmoid=ExpSigmoid(beta=4.0), lateral_kernels=kernels,
-                       global_inhibition=c_glob, input_noise_gain=noise)
+    return NeuralField(
+        name,
+        sizes=(size,),
+        tau=tau,
+        resting_level=-5.0,
+        sigmoid=ExpSigmoid(beta=4.0),
+        lateral_kernels=kernels,
+        global_inhibition=c_glob,
+        input_noise_gain=noise,
+    )
 
 
 def stimuli_for(regime: str, size: int = SIZE) -> list[tuple[float, float]]:
@@ -46,13 +54,21 @@ def stimuli_for(regime: str, size: int = SIZE) -> list[tuple[float, float]]:
     return [(0.5 * size, 8.0)]
 
 
-def add_regime(arch: Architecture, name: str, regime: str, size: int = SIZE,
-               noise: float = 1.0) -> NeuralField:
+def add_regime(
+    arch: Architecture, name: str, regime: str, size: int = SIZE, noise: float = 1.0
+) -> NeuralField:
     """Add a regime field and its stimuli (named ``{name}.stimulus{i}``) to ``arch``."""
     field = arch.add(regime_field(name, regime, size, noise))
     for i, (centre, amplitude) in enumerate(stimuli_for(regime, size)):
-        stim = arch.add(GaussInput(f"{name}.stimulus{i}", sizes=(size,), amplitude=amplitude,
-                                   centers=(centre,), sigmas=(5.0,)))
+        stim = arch.add(
+            GaussInput(
+                f"{name}.stimulus{i}",
+                sizes=(size,),
+                amplitude=amplitude,
+                centers=(centre,),
+                sigmas=(5.0,),
+            )
+        )
         arch.connect(stim, field)
     return field
 

@@ -27,12 +27,14 @@ def normalise_sizes(sizes: Sequence[int] | int | None, owner: str) -> tuple[int,
         out = tuple(int(s) for s in sizes)
     except (TypeError, ValueError) as exc:
         raise ParameterError(
-            f"{owner}: sizes must be a sequence of integers, got {sizes!r}") from exc
+            f"{owner}: sizes must be a sequence of integers, got {sizes!r}"
+        ) from exc
     if any(s < 1 for s in out) or any(int(s) != s for s in sizes):
         raise ParameterError(f"{owner}: sizes must be positive integers, got {tuple(sizes)}")
     if len(out) > MAX_DIMENSIONS:
         raise ParameterError(
-            f"{owner}: {len(out)} dimensions requested; the engine supports 0 to {MAX_DIMENSIONS}")
+            f"{owner}: {len(out)} dimensions requested; the engine supports 0 to {MAX_DIMENSIONS}"
+        )
     return out
 
 
@@ -75,8 +77,12 @@ class Element(Parametrised):
             elif isinstance(value, tuple) and value and hasattr(value[0], "parameter_values"):
                 value = [{"type": type(v).__name__, **v.parameter_values()} for v in value]
             values[key] = value
-        return {"type": type(self).__name__, "name": self.name, "shape": list(self.shape),
-                "parameters": values}
+        return {
+            "type": type(self).__name__,
+            "name": self.name,
+            "shape": list(self.shape),
+            "parameters": values,
+        }
 
     def nested_parts(self) -> list[Parametrised]:
         """Parametrised objects held by this element (kernels, sigmoids) whose changes matter."""
@@ -95,7 +101,8 @@ class Element(Parametrised):
         if self.architecture is None:
             raise ParameterError(
                 f"element '{self.name}' is not part of an architecture yet; "
-                "call architecture.add(element) before connecting it")
+                "call architecture.add(element) before connecting it"
+            )
         return self.architecture
 
     def __repr__(self) -> str:

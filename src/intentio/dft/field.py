@@ -27,14 +27,31 @@ class NeuralField(Element):
     kind = "field"
     has_state = True
     accepts_input = True
-    parameters = ("sizes", "tau", "resting_level", "sigmoid", "lateral_kernels",
-                  "global_inhibition", "input_noise_gain", "border", "convolution")
+    parameters = (
+        "sizes",
+        "tau",
+        "resting_level",
+        "sigmoid",
+        "lateral_kernels",
+        "global_inhibition",
+        "input_noise_gain",
+        "border",
+        "convolution",
+    )
 
-    def __init__(self, name: str, sizes: Sequence[int] = (), tau: float = 100.0,
-                 resting_level: float = -5.0, sigmoid: Sigmoid | None = None,
-                 lateral_kernels: Sequence[Kernel] | Kernel = (), global_inhibition: float = 0.0,
-                 input_noise_gain: float = 0.1, border: str | Sequence[str] = "zero",
-                 convolution: str = "auto") -> None:
+    def __init__(
+        self,
+        name: str,
+        sizes: Sequence[int] = (),
+        tau: float = 100.0,
+        resting_level: float = -5.0,
+        sigmoid: Sigmoid | None = None,
+        lateral_kernels: Sequence[Kernel] | Kernel = (),
+        global_inhibition: float = 0.0,
+        input_noise_gain: float = 0.1,
+        border: str | Sequence[str] = "zero",
+        convolution: str = "auto",
+    ) -> None:
         super().__init__(name)
         self.sizes = normalise_sizes(sizes, f"field '{name}'")
         self.tau = float(tau)
@@ -57,17 +74,22 @@ class NeuralField(Element):
 
     def validate(self) -> None:
         owner = f"field '{self.name}'"
-        self.sizes = normalise_sizes(self.sizes, owner) if not isinstance(self.sizes, tuple) \
-            else self.sizes
+        self.sizes = (
+            normalise_sizes(self.sizes, owner) if not isinstance(self.sizes, tuple) else self.sizes
+        )
         if not self.tau > 0:
-            raise ParameterError(f"{owner}: tau must be > 0 ms, got {self.tau}; "
-                                 "cedar's default time scale is 100 ms")
+            raise ParameterError(
+                f"{owner}: tau must be > 0 ms, got {self.tau}; cedar's default time scale is 100 ms"
+            )
         if self.input_noise_gain < 0:
-            raise ParameterError(f"{owner}: input_noise_gain must be >= 0, got "
-                                 f"{self.input_noise_gain}")
+            raise ParameterError(
+                f"{owner}: input_noise_gain must be >= 0, got {self.input_noise_gain}"
+            )
         if not isinstance(self.sigmoid, Sigmoid):
-            raise ParameterError(f"{owner}: sigmoid must be a Sigmoid (AbsSigmoid, ExpSigmoid, "
-                                 f"HeavisideSigmoid), got {self.sigmoid!r}")
+            raise ParameterError(
+                f"{owner}: sigmoid must be a Sigmoid (AbsSigmoid, ExpSigmoid, "
+                f"HeavisideSigmoid), got {self.sigmoid!r}"
+            )
         for k in self.lateral_kernels:
             if not isinstance(k, Kernel):
                 raise ParameterError(f"{owner}: lateral_kernels must hold kernels, got {k!r}")
@@ -98,8 +120,10 @@ class NeuralField(Element):
     def activation(self, value) -> None:
         value = np.asarray(value, dtype=float)
         if value.shape not in (self.sizes, ()):
-            raise ParameterError(f"field '{self.name}': activation of shape {value.shape} does "
-                                 f"not fit the field's shape {self.sizes}")
+            raise ParameterError(
+                f"field '{self.name}': activation of shape {value.shape} does "
+                f"not fit the field's shape {self.sizes}"
+            )
         self._activation[...] = value
         self.sigmoid.apply(self._activation, out=self._output)
 

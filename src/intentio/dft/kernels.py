@@ -27,7 +27,8 @@ def _as_tuple(values, name: str, owner: str) -> tuple[float, ...]:
         return tuple(float(v) for v in values)
     except (TypeError, ValueError) as exc:
         raise ParameterError(
-            f"{owner}: '{name}' must be a sequence of numbers, got {values!r}") from exc
+            f"{owner}: '{name}' must be a sequence of numbers, got {values!r}"
+        ) from exc
 
 
 class Kernel(Parametrised):
@@ -81,9 +82,14 @@ class GaussKernel(Kernel):
 
     parameters = ("amplitude", "sigmas", "normalize", "limit", "shifts")
 
-    def __init__(self, amplitude: float = 1.0, sigmas: Sequence[float] | float = (3.0,),
-                 normalize: bool = True, limit: float = 5.0,
-                 shifts: Sequence[float] | None = None) -> None:
+    def __init__(
+        self,
+        amplitude: float = 1.0,
+        sigmas: Sequence[float] | float = (3.0,),
+        normalize: bool = True,
+        limit: float = 5.0,
+        shifts: Sequence[float] | None = None,
+    ) -> None:
         self.amplitude = float(amplitude)
         self.sigmas = _as_tuple(sigmas, "sigmas", "GaussKernel")
         self.normalize = bool(normalize)
@@ -96,7 +102,8 @@ class GaussKernel(Kernel):
         if len(self.shifts) != len(self.sigmas):
             raise ParameterError(
                 f"GaussKernel: {len(self.sigmas)} sigmas but {len(self.shifts)} shifts; "
-                "give one shift per dimension (or none)")
+                "give one shift per dimension (or none)"
+            )
         if any(s < 0 for s in self.sigmas):
             raise ParameterError(f"GaussKernel: sigmas must be >= 0, got {self.sigmas}")
         if self.limit <= 0:

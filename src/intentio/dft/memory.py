@@ -22,8 +22,15 @@ class Preshape(Element):
     accepts_input = True
     parameters = ("sizes", "tau_build", "tau_decay", "threshold", "beta")
 
-    def __init__(self, name: str, sizes: Sequence[int] = (), tau_build: float = 100.0,
-                 tau_decay: float = 1000.0, threshold: float = 0.5, beta: float = 1000.0) -> None:
+    def __init__(
+        self,
+        name: str,
+        sizes: Sequence[int] = (),
+        tau_build: float = 100.0,
+        tau_decay: float = 1000.0,
+        threshold: float = 0.5,
+        beta: float = 1000.0,
+    ) -> None:
         super().__init__(name)
         self.sizes = normalise_sizes(sizes, f"Preshape '{name}'")
         self.tau_build = float(tau_build)
@@ -40,8 +47,9 @@ class Preshape(Element):
     def validate(self) -> None:
         for name in ("tau_build", "tau_decay"):
             if not getattr(self, name) > 0:
-                raise ParameterError(f"Preshape '{self.name}': {name} must be > 0 ms, got "
-                                     f"{getattr(self, name)}")
+                raise ParameterError(
+                    f"Preshape '{self.name}': {name} must be > 0 ms, got {getattr(self, name)}"
+                )
 
     def initial_activation(self) -> np.ndarray:
         """An empty trace."""

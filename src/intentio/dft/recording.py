@@ -49,8 +49,13 @@ class Recorder:
     ``quantity`` is 'activation' (u) or 'output' (f(u)); sources and traces record their output.
     """
 
-    def __init__(self, architecture: Architecture, elements: Iterable[str | Element],
-                 interval: float | None = None, quantity: str = "activation") -> None:
+    def __init__(
+        self,
+        architecture: Architecture,
+        elements: Iterable[str | Element],
+        interval: float | None = None,
+        quantity: str = "activation",
+    ) -> None:
         if quantity not in QUANTITIES:
             raise ParameterError(f"Recorder: quantity must be one of {QUANTITIES}")
         self.architecture = architecture
@@ -63,8 +68,10 @@ class Recorder:
             ratio = interval / architecture.dt
             self.every = round(ratio)
             if self.every < 1 or abs(ratio - self.every) > 1e-9:
-                raise ParameterError(f"Recorder: interval {interval} ms is not a positive "
-                                     f"multiple of dt = {architecture.dt} ms")
+                raise ParameterError(
+                    f"Recorder: interval {interval} ms is not a positive "
+                    f"multiple of dt = {architecture.dt} ms"
+                )
         self.quantity = quantity
         self.clear()
         architecture._recorders.append(self)
@@ -100,8 +107,10 @@ class Recorder:
         """What was recorded so far."""
         arch = self.architecture
         params = {name: arch[name].describe() for name in self.names}
-        data = {name: (np.stack(frames) if frames else np.empty((0, *arch[name].shape)))
-                for name, frames in self._frames.items()}
+        data = {
+            name: (np.stack(frames) if frames else np.empty((0, *arch[name].shape)))
+            for name, frames in self._frames.items()
+        }
         return Recording(np.asarray(self._times), data, self.quantity, arch.seed, arch.dt, params)
 
     def save(self, path: str | os.PathLike) -> Path:
@@ -131,8 +140,9 @@ def save_recording(recording: Recording, path: str | os.PathLike) -> Path:
             f.create_dataset("time", data=recording.times)
             group = f.create_group("elements")
             for i, name in enumerate(recording.names):
-                ds = group.create_dataset(f"{i:04d}", data=recording.data[name],
-                                          compression="gzip", compression_opts=1)
+                ds = group.create_dataset(
+                    f"{i:04d}", data=recording.data[name], compression="gzip", compression_opts=1
+                )
                 ds.attrs["name"] = name
                 ds.attrs["shape"] = list(recording.data[name].shape[1:])
                 ds.attrs["parameters"] = _json(recording.parameters.get(name, {}))
@@ -149,8 +159,10 @@ def load_recording(path: str | os.PathLike) -> Recording:
 
     with h5py.File(path, "r") as f:
         if f.attrs.get("format") != FORMAT:
-            raise ParameterError(f"{path}: not an intentio recording (format attribute is "
-                                 f"{f.attrs.get('format')!r}, expected {FORMAT!r})")
+            raise ParameterError(
+                f"{path}: not an intentio recording (format attribute is "
+                f"{f.attrs.get('format')!r}, expected {FORMAT!r})"
+            )
         data, params = {}, {}
         for key in sorted(f["elements"]):
             ds = f["elements"][key]
@@ -158,8 +170,14 @@ def load_recording(path: str | os.PathLike) -> Recording:
             data[name] = ds[()]
             params[name] = json.loads(ds.attrs["parameters"])
         seed = int(f.attrs["seed"])
-        return Recording(f["time"][()], data, str(f.attrs["quantity"]),
-                         None if seed < 0 else seed, float(f.attrs["dt"]), params)
+        return Recording(
+            f["time"][()],
+            data,
+            str(f.attrs["quantity"]),
+            None if seed < 0 else seed,
+            float(f.attrs["dt"]),
+            params,
+        )
 
 
 def load(path: str | os.PathLike) -> Recording:

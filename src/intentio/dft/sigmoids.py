@@ -22,8 +22,14 @@ class Sigmoid(Parametrised):
         self.beta = float(beta)
         self.threshold = float(threshold)
 
-    def apply(self, u: np.ndarray, out: np.ndarray | None = None, beta=None, threshold=None,
-              scratch: np.ndarray | None = None) -> np.ndarray:
+    def apply(
+        self,
+        u: np.ndarray,
+        out: np.ndarray | None = None,
+        beta=None,
+        threshold=None,
+        scratch: np.ndarray | None = None,
+    ) -> np.ndarray:
         """Evaluate ``f(u)`` into ``out`` (allocated if None)."""
         raise NotImplementedError
 

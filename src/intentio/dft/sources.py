@@ -44,8 +44,10 @@ def _broadcast(values, count: int, name: str, owner: str) -> tuple[float, ...]:
         return (float(values),) * count
     values = tuple(float(v) for v in values)
     if len(values) != count:
-        raise ParameterError(f"{owner}: {name} has {len(values)} entries for {count} dimensions; "
-                             "give one per dimension")
+        raise ParameterError(
+            f"{owner}: {name} has {len(values)} entries for {count} dimensions; "
+            "give one per dimension"
+        )
     return values
 
 
@@ -57,9 +59,15 @@ class GaussInput(Source):
 
     parameters = ("sizes", "amplitude", "centers", "sigmas", "cyclic")
 
-    def __init__(self, name: str, sizes: Sequence[int], amplitude: float = 1.0,
-                 centers: Sequence[float] | float = 0.0, sigmas: Sequence[float] | float = 3.0,
-                 cyclic: bool = False) -> None:
+    def __init__(
+        self,
+        name: str,
+        sizes: Sequence[int],
+        amplitude: float = 1.0,
+        centers: Sequence[float] | float = 0.0,
+        sigmas: Sequence[float] | float = 3.0,
+        cyclic: bool = False,
+    ) -> None:
         super().__init__(name)
         self.sizes = normalise_sizes(sizes, f"GaussInput '{name}'")
         self.amplitude = float(amplitude)
@@ -115,8 +123,9 @@ class TimedBoost(Source):
     parameters = ("strength", "start", "end")
     time_dependent = True
 
-    def __init__(self, name: str, strength: float = 1.0, start: float = 0.0,
-                 end: float = float("inf")) -> None:
+    def __init__(
+        self, name: str, strength: float = 1.0, start: float = 0.0, end: float = float("inf")
+    ) -> None:
         super().__init__(name)
         self.strength = float(strength)
         self.start = float(start)
@@ -164,8 +173,10 @@ class ExternalInput(Source):
     def value(self, array) -> None:
         array = np.asarray(array, dtype=float)
         if array.shape not in (self.sizes, ()):
-            raise ParameterError(f"ExternalInput '{self.name}': value of shape {array.shape} "
-                                 f"does not fit its sizes {self.sizes}")
+            raise ParameterError(
+                f"ExternalInput '{self.name}': value of shape {array.shape} "
+                f"does not fit its sizes {self.sizes}"
+            )
         self.output[...] = array
 
     def value_at(self, time: float) -> np.ndarray:

@@ -31,14 +31,24 @@ if TYPE_CHECKING:
 def _lateral_signature(field: NeuralField) -> tuple:
     if not field.sizes:  # nodes: self-excitation is a per-node scalar, any kernels can stack
         return ()
-    return (field.borders(), field.convolution,
-            tuple((type(k).__name__, tuple(sorted(k.parameter_values().items())))
-                  for k in field.lateral_kernels))
+    return (
+        field.borders(),
+        field.convolution,
+        tuple(
+            (type(k).__name__, tuple(sorted(k.parameter_values().items())))
+            for k in field.lateral_kernels
+        ),
+    )
 
 
 def _group_key(field: NeuralField) -> tuple:
-    return (field.sizes, type(field.sigmoid), _lateral_signature(field),
-            field.input_noise_gain > 0, field.global_inhibition != 0)
+    return (
+        field.sizes,
+        type(field.sigmoid),
+        _lateral_signature(field),
+        field.input_noise_gain > 0,
+        field.global_inhibition != 0,
+    )
 
 
 class FieldGroup:
@@ -79,14 +89,20 @@ class FieldGroup:
         self.operator = None
         self.self_excitation = None
         if not self.shape:
-            excitation = np.array([sum(k.centre_value() for k in f.lateral_kernels)
-                                   for f in fields])
+            excitation = np.array(
+                [sum(k.centre_value() for k in f.lateral_kernels) for f in fields]
+            )
             if np.any(excitation != 0):
                 self.self_excitation = column(excitation)
         elif first.lateral_kernels:
-            self.operator = ConvolutionOperator(self.shape, first.lateral_kernels,
-                                                first.borders(), first.convolution,
-                                                owner=f"field '{first.name}'", dtype=dtype)
+            self.operator = ConvolutionOperator(
+                self.shape,
+                first.lateral_kernels,
+                first.borders(),
+                first.convolution,
+                owner=f"field '{first.name}'",
+                dtype=dtype,
+            )
         self._compute_output()
         for k, f in enumerate(fields):
             object.__setattr__(f, "_activation", self.u[k, ...])
@@ -94,8 +110,9 @@ class FieldGroup:
 
     def _compute_output(self) -> None:
         scratch = self.scratch if isinstance(self.sigmoid, AbsSigmoid) else None
-        self.sigmoid.apply(self.u, out=self.out, beta=self.beta, threshold=self.threshold,
-                           scratch=scratch)
+        self.sigmoid.apply(
+            self.u, out=self.out, beta=self.beta, threshold=self.threshold, scratch=scratch
+        )
 
     def update(self, rng: np.random.Generator) -> None:
         """Move every field of the stack from t to t + dt (``inp`` holds the summed inputs)."""
@@ -130,8 +147,9 @@ class TraceUpdate:
     def __init__(self, trace: Preshape, dt: float, dtype) -> None:
         self.trace = trace
         previous = np.asarray(trace._activation)
-        self.p = np.array(previous if previous.shape == trace.sizes
-                          else trace.initial_activation(), dtype=dtype)
+        self.p = np.array(
+            previous if previous.shape == trace.sizes else trace.initial_activation(), dtype=dtype
+        )
         self.inp = np.zeros(trace.sizes, dtype=dtype)
         self.on = np.empty(trace.sizes, dtype=dtype)
         self.scratch = np.empty(trace.sizes, dtype=dtype)

@@ -40,8 +40,13 @@ def _panel(ax_time, ax_final, name: str, times: np.ndarray, data: np.ndarray) ->
         ax_time.set_ylabel("u")
         ax_final.axis("off")
     elif data.ndim == 2:  # 1-D field: space-time image + final profile
-        image = ax_time.imshow(data.T, aspect="auto", origin="lower", cmap="viridis",
-                               extent=(times[0], times[-1], -0.5, data.shape[1] - 0.5))
+        image = ax_time.imshow(
+            data.T,
+            aspect="auto",
+            origin="lower",
+            cmap="viridis",
+            extent=(times[0], times[-1], -0.5, data.shape[1] - 0.5),
+        )
         ax_time.figure.colorbar(image, ax=ax_time)
         ax_time.set_ylabel("sample")
         ax_final.plot(data[-1])
@@ -53,18 +58,25 @@ def _panel(ax_time, ax_final, name: str, times: np.ndarray, data: np.ndarray) ->
         ax_time.set_ylabel("max u")
         image = ax_final.imshow(frame.T, origin="lower", cmap="viridis")
         ax_final.figure.colorbar(image, ax=ax_final)
-        ax_final.set_title(f"t = {times[-1]:.0f} ms" + (" (max over dim 2)" if data.ndim == 4
-                                                         else ""))
+        ax_final.set_title(
+            f"t = {times[-1]:.0f} ms" + (" (max over dim 2)" if data.ndim == 4 else "")
+        )
     ax_time.set_title(name)
     ax_time.set_xlabel("time [ms]")
 
 
-def plot_recording(recording: Recording, path: str | os.PathLike,
-                   names: list[str] | None = None) -> Path:
+def plot_recording(
+    recording: Recording, path: str | os.PathLike, names: list[str] | None = None
+) -> Path:
     """One row per recorded element: its history and its final state."""
     names = names or recording.names
-    figure, axes = plt.subplots(len(names), 2, figsize=(11, 2.8 * len(names)), squeeze=False,
-                                gridspec_kw={"width_ratios": (2.2, 1)})
+    figure, axes = plt.subplots(
+        len(names),
+        2,
+        figsize=(11, 2.8 * len(names)),
+        squeeze=False,
+        gridspec_kw={"width_ratios": (2.2, 1)},
+    )
     for row, name in zip(axes, names):
         _panel(row[0], row[1], name, recording.times, recording[name])
     figure.tight_layout()
