@@ -59,13 +59,16 @@ class AbsSigmoid(Sigmoid):
             out = np.empty_like(u)
         if scratch is None:
             scratch = np.empty_like(u)
-        np.subtract(u, threshold, out=out)
-        np.multiply(out, beta, out=out)
+        if isinstance(threshold, float) and threshold == 0.0:
+            np.multiply(u, beta, out=out)
+        else:
+            np.subtract(u, threshold, out=out)
+            out *= beta
         np.abs(out, out=scratch)
         scratch += 1.0
-        np.divide(out, scratch, out=out)
-        out += 1.0
+        out /= scratch
         out *= 0.5
+        out += 0.5
         return out
 
 

@@ -23,6 +23,7 @@ from .convolution import ConvolutionOperator
 from .field import NeuralField
 from .memory import Preshape
 from .sigmoids import AbsSigmoid
+from .sources import ExternalInput
 
 if TYPE_CHECKING:
     from .architecture import Architecture
@@ -52,7 +53,11 @@ def _group_key(field: NeuralField) -> tuple:
 
 
 class FieldGroup:
-    """A stack of fields that share shape, sigmoid type and lateral kernels."""
+    """A stack of fields that share shape, sigmoid type and lateral kernels.
+
+    Per-field parameters that are equal across the stack are kept as Python floats (numpy
+    broadcasts a scalar faster than a column); the others become columns along axis 0.
+    """
 
     def __init__(self, fields: list[NeuralField], dt: float, dtype) -> None:
         self.fields = fields
@@ -70,30 +75,34 @@ class FieldGroup:
         self.work = np.empty(stack, dtype=dtype)
         self.scratch = np.empty(stack, dtype=dtype)
 
-        def column(values):
-            return np.asarray(values, dtype=dtype).reshape(per_field)
+        def per_field_value(values):
+            values = np.asarray(values, dtype=float)
+            if np.all(values == values[0]):
+                return float(values[0])
+            return values.astype(dtype).reshape(per_field)
 
         tau = np.array([f.tau for f in fields])
-        self.rate = column(dt / tau)
-        self.resting = column([f.resting_level for f in fields])
+        self.rate = per_field_value(dt / tau)
+        self.resting = per_field_value([f.resting_level for f in fields])
+        self.constant = self.resting  # becomes an array when constant inputs are added
         q = np.array([f.input_noise_gain for f in fields])
-        self.noise_scale = column(math.sqrt(dt) / tau * q)
-        self.noise = np.empty(stack, dtype=dtype) if np.any(q > 0) else None
+        self.noise_scale = per_field_value(math.sqrt(dt) / tau * q)
+        # noise is drawn in float32: half the cost of float64 draws, and the state stays in
+        # the architecture's dtype (cedar itself runs float32 throughout)
+        self.noise = np.empty(stack, dtype=np.float32) if np.any(q > 0) else None
         glob = np.array([f.global_inhibition for f in fields])
-        self.global_inhibition = column(glob) if np.any(glob != 0) else None
+        self.global_inhibition = per_field_value(glob) if np.any(glob != 0) else None
         self.sum_axes = tuple(range(1, len(self.shape) + 1))
         self.global_sum = np.empty(per_field, dtype=dtype)
         self.sigmoid = first.sigmoid
-        self.beta = column([f.sigmoid.beta for f in fields])
-        self.threshold = column([f.sigmoid.threshold for f in fields])
+        self.beta = per_field_value([f.sigmoid.beta for f in fields])
+        self.threshold = per_field_value([f.sigmoid.threshold for f in fields])
         self.operator = None
         self.self_excitation = None
         if not self.shape:
-            excitation = np.array(
-                [sum(k.centre_value() for k in f.lateral_kernels) for f in fields]
-            )
-            if np.any(excitation != 0):
-                self.self_excitation = column(excitation)
+            excitation = [sum(k.centre_value() for k in f.lateral_kernels) for f in fields]
+            if np.any(np.asarray(excitation) != 0):
+                self.self_excitation = per_field_value(excitation)
         elif first.lateral_kernels:
             self.operator = ConvolutionOperator(
                 self.shape,
@@ -103,6 +112,10 @@ class FieldGroup:
                 owner=f"field '{first.name}'",
                 dtype=dtype,
             )
+            if self.operator.method == "dense" and isinstance(self.global_inhibition, float):
+                # sum f(u) times c_glob is one more constant matrix entry: fold it in
+                self.operator.matrix_t += self.global_inhibition
+                self.global_inhibition = None
         self._compute_output()
         for k, f in enumerate(fields):
             object.__setattr__(f, "_activation", self.u[k, ...])
@@ -114,30 +127,43 @@ class FieldGroup:
             self.u, out=self.out, beta=self.beta, threshold=self.threshold, scratch=scratch
         )
 
+    def add_constant_input(self, index: int, value: np.ndarray) -> None:
+        """Add a never-changing input (a constant source through pure couplings) to field
+        ``index``; it is summed once here instead of every step."""
+        if not isinstance(self.constant, np.ndarray) or self.constant.shape != self.u.shape:
+            self.constant = np.broadcast_to(self.constant, self.u.shape).astype(self.u.dtype)
+        self.constant[index] += value
+
+    def begin(self) -> None:
+        """Start the input sum of this step: lateral interaction of f(u(t)) plus the resting
+        level and all constant inputs."""
+        if self.operator is not None:
+            self.operator.apply(self.out, self.inp)
+            self.inp += self.constant
+        elif self.self_excitation is not None:
+            np.multiply(self.out, self.self_excitation, out=self.inp)
+            self.inp += self.constant
+        else:
+            np.copyto(self.inp, self.constant)
+
     def update(self, rng: np.random.Generator) -> None:
         """Move every field of the stack from t to t + dt (``inp`` holds the summed inputs)."""
-        inp, out, work = self.inp, self.out, self.work
-        if self.operator is not None:
-            self.operator.apply(out, work)
-            inp += work
-        elif self.self_excitation is not None:
-            np.multiply(out, self.self_excitation, out=work)
-            inp += work
+        inp, out, u = self.inp, self.out, self.u
         if self.global_inhibition is not None:
             if self.sum_axes:
                 np.sum(out, axis=self.sum_axes, keepdims=True, out=self.global_sum)
                 self.global_sum *= self.global_inhibition
                 inp += self.global_sum
             else:
-                inp += out * self.global_inhibition
-        inp -= self.u
-        inp += self.resting
+                np.multiply(out, self.global_inhibition, out=self.work)
+                inp += self.work
+        inp -= u
         inp *= self.rate
-        self.u += inp
+        u += inp
         if self.noise is not None:
-            rng.standard_normal(out=self.noise, dtype=self.noise.dtype)
+            rng.standard_normal(out=self.noise, dtype=np.float32)
             self.noise *= self.noise_scale
-            self.u += self.noise
+            u += self.noise
         self._compute_output()
 
 
@@ -151,6 +177,7 @@ class TraceUpdate:
             previous if previous.shape == trace.sizes else trace.initial_activation(), dtype=dtype
         )
         self.inp = np.zeros(trace.sizes, dtype=dtype)
+        self.constant = np.zeros(trace.sizes, dtype=dtype)
         self.on = np.empty(trace.sizes, dtype=dtype)
         self.scratch = np.empty(trace.sizes, dtype=dtype)
         self.build = dt / trace.tau_build
@@ -168,6 +195,15 @@ class TraceUpdate:
         p -= fading
 
 
+def _is_constant(connection) -> bool:
+    """True for a source whose output only changes with its parameters (which trigger a
+    recompile) through couplings that read nothing else."""
+    source = connection.source
+    if source.kind != "source" or source.time_dependent or isinstance(source, ExternalInput):
+        return False
+    return not any(c.referenced_elements() for c in connection.couplings)
+
+
 class NumpyStepper:
     """Executes an architecture step by step with numpy (the reference backend)."""
 
@@ -182,11 +218,14 @@ class NumpyStepper:
         self.groups = [FieldGroup(fields, dt, dtype) for fields in by_key.values()]
         self.traces = [TraceUpdate(e, dt, dtype) for e in elements if isinstance(e, Preshape)]
         self.input_of: dict[str, np.ndarray] = {}
+        constant_sink = {}
         for group in self.groups:
             for k, f in enumerate(group.fields):
                 self.input_of[f.name] = group.inp[k, ...]
+                constant_sink[f.name] = (group, k)
         for t in self.traces:
             self.input_of[t.trace.name] = t.inp
+            constant_sink[t.trace.name] = (t, None)
         sources = [e for e in elements if e.kind == "source"]
         for s in sources:
             s.prepare(architecture.time)
@@ -198,8 +237,18 @@ class NumpyStepper:
             for coupling in c.couplings:
                 chain.append(coupling.build(shape, architecture, dtype))
                 shape = tuple(coupling.resolve_shape(shape, architecture))
-            self.plans.append((c.source.output, tuple(chain), self.input_of[c.target.name]))
-        self.inputs = [g.inp for g in self.groups] + [t.inp for t in self.traces]
+            if _is_constant(c):
+                x = c.source.output
+                for apply in chain:
+                    x = apply(x)
+                sink, index = constant_sink[c.target.name]
+                if index is None:
+                    sink.constant += x
+                else:
+                    sink.add_constant_input(index, x)
+            else:
+                self.plans.append((c.source.output, tuple(chain), self.input_of[c.target.name]))
+        self.trace_inputs = [(t.inp, t.constant) for t in self.traces]
 
     def run(self, steps: int) -> None:
         """Advance the architecture by ``steps`` Euler steps."""
@@ -208,14 +257,17 @@ class NumpyStepper:
         recorders = arch._recorders
         for recorder in recorders:
             recorder.begin()
-        groups, traces, plans, inputs = self.groups, self.traces, self.plans, self.inputs
-        timed = self.timed_sources
+        groups, traces, plans = self.groups, self.traces, self.plans
+        trace_inputs, timed = self.trace_inputs, self.timed_sources
         for _ in range(steps):
-            now = arch.time
-            for source in timed:
-                source.refresh(now)
-            for buffer in inputs:
-                buffer.fill(0.0)
+            if timed:
+                now = arch.time
+                for source in timed:
+                    source.refresh(now)
+            for group in groups:
+                group.begin()
+            for buffer, constant in trace_inputs:
+                np.copyto(buffer, constant)
             for source, chain, target in plans:
                 x = source
                 for apply in chain:
@@ -226,5 +278,6 @@ class NumpyStepper:
             for trace in traces:
                 trace.update()
             arch.step_count += 1
-            for recorder in recorders:
-                recorder.after_step()
+            if recorders:
+                for recorder in recorders:
+                    recorder.after_step()
