@@ -60,7 +60,7 @@ CASES = [((61,), 3.0), ((40, 33), 2.5), ((14, 15, 16), 1.3)]
 
 @pytest.mark.parametrize("shape,sigma", CASES)
 @pytest.mark.parametrize("border", ["zero", "cyclic"])
-def test_fft_and_direct_lateral_paths_agree(shape, sigma, border):
+def test_fft_separable_and_direct_lateral_paths_agree(shape, sigma, border):
     ndim = len(shape)
     kernels = [
         GaussKernel(5.0, sigmas=(sigma,) * ndim, shifts=(1.0,) * ndim),
@@ -69,7 +69,7 @@ def test_fft_and_direct_lateral_paths_agree(shape, sigma, border):
     ]
     x = np.random.default_rng(0).standard_normal((3, *shape))
     results = {}
-    methods = ["fft", "direct"] + (["dense"] if ndim == 1 else [])
+    methods = ["fft", "direct", "separable"] + (["dense"] if ndim == 1 else [])
     for method in methods:
         op = ConvolutionOperator(shape, kernels, (border,) * ndim, method)
         out = np.empty_like(x)
@@ -160,3 +160,44 @@ def test_float32_runs_close_to_float64():
         results.append(f.activation.astype(np.float64))
         assert f.activation.dtype == dtype
     np.testing.assert_allclose(results[0], results[1], atol=1e-3)
+
+
+def test_self_connection_folded_into_lateral_matrix_matches_plain_coupling():
+    from intentio.dft import StaticGain, WeightMatrix
+
+    weights = -0.8 * (np.ones((6, 6)) - np.eye(6))
+    drive = np.linspace(4.0, 6.0, 6)
+    results = []
+    for companions in (0, 1):  # a companion field of equal shape prevents the folding
+        arch = Architecture(dt=1.0, seed=0)
+        nodes = arch.add(
+            NeuralField(
+                "nodes",
+                sizes=(6,),
+                tau=10.0,
+                input_noise_gain=0.0,
+                lateral_kernels=[GaussKernel(2.0, sigmas=(0.0,))],
+                global_inhibition=-0.1,
+            )
+        )
+        for i in range(companions):
+            arch.add(
+                NeuralField(
+                    f"other{i}",
+                    sizes=(6,),
+                    tau=10.0,
+                    input_noise_gain=0.0,
+                    lateral_kernels=[GaussKernel(2.0, sigmas=(0.0,))],
+                    global_inhibition=-0.1,
+                )
+            )
+        arch.connect(nodes, nodes, WeightMatrix(weights), StaticGain(1.5))
+        ext = arch.add(ExternalInput("drive", sizes=(6,)))
+        ext >> nodes
+        ext.value = drive
+        arch.run(steps=300)
+        folded = len(arch._stepper.plans) == 1  # only the drive is left as a coupling
+        results.append((nodes.activation.copy(), folded))
+    assert results[0][1] and not results[1][1]
+    np.testing.assert_allclose(results[0][0], results[1][0], rtol=0, atol=1e-12)
+    assert (results[0][0] > 0).sum() == 1  # winner-take-all: only the strongest node is on

@@ -6,7 +6,9 @@ the fastest exact method for the shape:
 
 - ``scalar``: the kernel is a single sample (node self-excitation): one multiply;
 - ``dense``: 1-D fields: a precomputed ``N x N`` matrix, one BLAS call for the whole stack;
-- ``fft``: 2-D/3-D: real FFT with the kernel spectrum precomputed, zero borders by padding;
+- ``separable``: 3-D and small 2-D fields: per kernel, one banded matrix per dimension applied
+  with BLAS (measured 3-5x faster than the FFT on 50x50x20, slower beyond ~64x64 in 2-D);
+- ``fft``: larger 2-D: real FFT with the kernel spectrum precomputed, zero borders by padding;
 - ``direct``: separable passes with :func:`scipy.ndimage.convolve1d` (reference / small cases).
 
 All methods compute ``y[i] = sum_r K[r] x[i - (r - anchor)]`` with zero or cyclic borders per
@@ -24,7 +26,8 @@ import scipy.ndimage
 from .errors import KernelSizeError
 from .kernels import Kernel
 
-METHODS = ("auto", "scalar", "dense", "fft", "direct")
+METHODS = ("auto", "scalar", "dense", "separable", "fft", "direct")
+SEPARABLE_LIMIT_2D = 64 * 64  # measured: above this a 2-D FFT is cheaper than banded matmuls
 DENSE_LIMIT_1D = 400  # measured crossover: above ~400 samples the FFT is cheaper
 
 
@@ -102,6 +105,8 @@ class ConvolutionOperator:
                 method = "scalar"
             elif self.ndim == 1 and shape[0] <= DENSE_LIMIT_1D:
                 method = "dense"
+            elif self.ndim == 3 or int(np.prod(shape)) <= SEPARABLE_LIMIT_2D:
+                method = "separable"
             else:
                 method = "fft"
         if method == "scalar" and any(s != 1 for s in self.kernel.shape):
@@ -127,6 +132,54 @@ class ConvolutionOperator:
                 ok = (cols >= 0) & (cols < n)
                 matrix[rows[ok], cols[ok]] += value
         self.matrix_t = np.ascontiguousarray(matrix.T, dtype=self.dtype)
+
+    def _band(self, dim: int, factor: np.ndarray, anchor: int) -> np.ndarray:
+        """The matrix of a 1-D convolution along ``dim`` with this border."""
+        n = self.shape[dim]
+        matrix = np.zeros((n, n))
+        rows = np.arange(n)
+        for r, value in enumerate(factor):
+            cols = rows - (r - anchor)
+            if self.borders[dim] == "cyclic":
+                np.add.at(matrix, (rows, cols % n), value)
+            else:
+                ok = (cols >= 0) & (cols < n)
+                matrix[rows[ok], cols[ok]] += value
+        return matrix
+
+    def _prepare_separable(self) -> None:
+        self._bands = []
+        for k in self.kernels:
+            bands = [self._band(d, f, a) for d, (f, a) in enumerate(zip(k.factors(), k.anchors()))]
+            bands[-1] = np.ascontiguousarray(bands[-1].T)  # the last axis multiplies from the right
+            self._bands.append([b.astype(self.dtype) for b in bands])
+        self._buffers: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+    def _apply_separable(self, stack: np.ndarray, out: np.ndarray) -> np.ndarray:
+        n = stack.shape[0]
+        if n not in self._buffers:
+            self._buffers[n] = (
+                np.empty(stack.shape, self.dtype),
+                np.empty(stack.shape, self.dtype),
+            )
+        current, spare = self._buffers[n]
+        sizes = (n, *self.shape)
+        last = sizes[-1]
+        for i, bands in enumerate(self._bands):
+            np.matmul(stack.reshape(-1, last), bands[-1], out=current.reshape(-1, last))
+            for axis in range(self.ndim - 1, 0, -1):  # stack axes ndim-1 .. 1
+                pre, post = int(np.prod(sizes[:axis])), int(np.prod(sizes[axis + 1 :]))
+                np.matmul(
+                    bands[axis - 1],
+                    current.reshape(pre, sizes[axis], post),
+                    out=spare.reshape(pre, sizes[axis], post),
+                )
+                current, spare = spare, current
+            if i == 0:
+                out[...] = current
+            else:
+                out += current
+        return out
 
     def _prepare_fft(self) -> None:
         lengths = []
@@ -187,6 +240,8 @@ class ConvolutionOperator:
             np.multiply(stack, self.scale, out=out)
         elif method == "dense":
             np.matmul(stack, self.matrix_t, out=out)
+        elif method == "separable":
+            self._apply_separable(stack, out)
         elif method == "fft":
             if self._pruned:
                 out[...] = self._fft_pruned(stack)

@@ -59,14 +59,14 @@ class AbsSigmoid(Sigmoid):
             out = np.empty_like(u)
         if scratch is None:
             scratch = np.empty_like(u)
+        # 0.5 (1 + b x / (1 + b |x|)) = 0.5 + 0.5 x / (1/b + |x|): one operation fewer
         if isinstance(threshold, float) and threshold == 0.0:
-            np.multiply(u, beta, out=out)
+            x = u
         else:
-            np.subtract(u, threshold, out=out)
-            out *= beta
-        np.abs(out, out=scratch)
-        scratch += 1.0
-        out /= scratch
+            x = np.subtract(u, threshold, out=out)
+        np.abs(x, out=scratch)
+        scratch += 1.0 / beta
+        np.divide(x, scratch, out=out)
         out *= 0.5
         out += 0.5
         return out

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .convolution import ConvolutionOperator
+from .couplings import StaticGain, WeightMatrix
 from .field import NeuralField
 from .memory import Preshape
 from .sigmoids import AbsSigmoid
@@ -27,6 +28,9 @@ from .sources import ExternalInput
 
 if TYPE_CHECKING:
     from .architecture import Architecture
+
+
+SMALL_NOISE_STACK = 4096
 
 
 def _lateral_signature(field: NeuralField) -> tuple:
@@ -87,9 +91,17 @@ class FieldGroup:
         self.constant = self.resting  # becomes an array when constant inputs are added
         q = np.array([f.input_noise_gain for f in fields])
         self.noise_scale = per_field_value(math.sqrt(dt) / tau * q)
-        # noise is drawn in float32: half the cost of float64 draws, and the state stays in
-        # the architecture's dtype (cedar itself runs float32 throughout)
-        self.noise = np.empty(stack, dtype=np.float32) if np.any(q > 0) else None
+        # Measured: for small stacks one rng.normal call with the scale beats drawing into a
+        # buffer and scaling; for large ones float32 draws into a buffer are cheapest (the
+        # state keeps the architecture's dtype; cedar itself runs float32 throughout).
+        self.noise = None
+        self.noise_in_one_call = False
+        if np.any(q > 0):
+            self.noise_in_one_call = (
+                isinstance(self.noise_scale, float) and self.u.size <= SMALL_NOISE_STACK
+            )
+            if not self.noise_in_one_call:
+                self.noise = np.empty(stack, dtype=np.float32)
         glob = np.array([f.global_inhibition for f in fields])
         self.global_inhibition = per_field_value(glob) if np.any(glob != 0) else None
         self.sum_axes = tuple(range(1, len(self.shape) + 1))
@@ -127,6 +139,26 @@ class FieldGroup:
             self.u, out=self.out, beta=self.beta, threshold=self.threshold, scratch=scratch
         )
 
+    def absorb_self_connection(self, matrix: np.ndarray) -> bool:
+        """Fold a linear connection of a lone 1-D field onto itself (``matrix @ f(u)``) into
+        the lateral matrix, so a winner-take-all node array costs one matmul per step.
+        Returns False when this group cannot absorb it."""
+        if len(self.fields) != 1 or len(self.shape) != 1:
+            return False
+        if self.operator is not None and self.operator.method == "dense":
+            self.operator.matrix_t += matrix.T
+            return True
+        if self.operator is not None and self.operator.method != "scalar":
+            return False
+        n = self.shape[0]
+        scale = self.operator.scale if self.operator is not None else 0.0
+        total = scale * np.eye(n) + matrix
+        if isinstance(self.global_inhibition, float):
+            total += self.global_inhibition
+            self.global_inhibition = None
+        self.operator = _DenseLateral(np.ascontiguousarray(total.T, dtype=self.u.dtype))
+        return True
+
     def add_constant_input(self, index: int, value: np.ndarray) -> None:
         """Add a never-changing input (a constant source through pure couplings) to field
         ``index``; it is summed once here instead of every step."""
@@ -160,11 +192,41 @@ class FieldGroup:
         inp -= u
         inp *= self.rate
         u += inp
-        if self.noise is not None:
+        if self.noise_in_one_call:
+            u += rng.normal(0.0, self.noise_scale, u.shape)
+        elif self.noise is not None:
             rng.standard_normal(out=self.noise, dtype=np.float32)
             self.noise *= self.noise_scale
             u += self.noise
         self._compute_output()
+
+
+class _DenseLateral:
+    """A lateral interaction given directly as a matrix (see ``absorb_self_connection``)."""
+
+    method = "dense"
+
+    def __init__(self, matrix_t: np.ndarray) -> None:
+        self.matrix_t = matrix_t
+
+    def apply(self, stack: np.ndarray, out: np.ndarray) -> np.ndarray:
+        return np.matmul(stack, self.matrix_t, out=out)
+
+
+def _self_connection_matrix(connection) -> np.ndarray | None:
+    """The matrix of a field-to-itself connection made only of gains and square weights."""
+    if connection.source is not connection.target or not isinstance(connection.source, NeuralField):
+        return None
+    n = int(np.prod(connection.source.sizes))
+    matrix = np.eye(n)
+    for coupling in connection.couplings:
+        if isinstance(coupling, StaticGain):
+            matrix = coupling.gain * matrix
+        elif isinstance(coupling, WeightMatrix) and coupling.matrix.shape == (n, n):
+            matrix = coupling.matrix @ matrix
+        else:
+            return None
+    return matrix
 
 
 class TraceUpdate:
@@ -231,7 +293,11 @@ class NumpyStepper:
             s.prepare(architecture.time)
         self.timed_sources = [s for s in sources if s.time_dependent]
         self.plans = []
+        group_of = {f.name: g for g in self.groups for f in g.fields}
         for c in architecture.connections:
+            matrix = _self_connection_matrix(c)
+            if matrix is not None and group_of[c.target.name].absorb_self_connection(matrix):
+                continue
             shape = c.source.shape
             chain = []
             for coupling in c.couplings:
