@@ -105,7 +105,7 @@ class ConvolutionOperator:
                 method = "scalar"
             elif self.ndim == 1 and shape[0] <= DENSE_LIMIT_1D:
                 method = "dense"
-            elif self.ndim == 3 or int(np.prod(shape)) <= SEPARABLE_LIMIT_2D:
+            elif self.ndim == 3 or (self.ndim == 2 and int(np.prod(shape)) <= SEPARABLE_LIMIT_2D):
                 method = "separable"
             else:
                 method = "fft"
