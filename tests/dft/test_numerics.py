@@ -201,3 +201,26 @@ def test_self_connection_folded_into_lateral_matrix_matches_plain_coupling():
     assert results[0][1] and not results[1][1]
     np.testing.assert_allclose(results[0][0], results[1][0], rtol=0, atol=1e-12)
     assert (results[0][0] > 0).sum() == 1  # winner-take-all: only the strongest node is on
+
+
+def test_preshape_peak_detector_gates_learning_and_activation_can_be_read():
+    from intentio.dft import Boost
+
+    arch = Architecture(dt=1.0, seed=0)
+    trace = arch.add(Preshape("trace", sizes=(3,), tau_build=10.0))
+    gate = arch.add(Boost("gate", strength=0.0))
+    ext = arch.add(ExternalInput("ext", sizes=(3,)))
+    ext >> trace
+    arch.connect(gate, trace, slot="peak detector")
+    ext.value = [1.0, 1.0, 0.0]
+    arch.run(steps=50)
+    assert np.all(trace.activation == 0.0)  # gate at 0: frozen
+    gate.strength = 1.0
+    arch.run(steps=50)
+    assert trace.activation[0] > 0.9 and trace.activation[2] == 0.0
+    # a field's activation (not its sigmoided output) can feed a coupling
+    node = arch.add(NeuralField("node", resting_level=-3.0, input_noise_gain=0.0))
+    copy = arch.add(NeuralField("copy", tau=1.0, resting_level=0.0, input_noise_gain=0.0))
+    arch.connect(node, copy, read="activation")
+    arch.run(steps=1)
+    assert float(copy.activation) == pytest.approx(-3.0)

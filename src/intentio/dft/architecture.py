@@ -32,11 +32,18 @@ BACKENDS = ("numpy",)
 
 @dataclass(frozen=True)
 class Connection:
-    """``source`` feeds ``target`` through ``couplings`` (applied in order)."""
+    """``source`` feeds ``target`` through ``couplings`` (applied in order).
+
+    ``read`` is the source quantity that enters the couplings: its ``output`` (f(u) for a
+    field; the default) or its ``activation`` (u). ``slot`` is the target's input slot:
+    ``"input"``, or ``"peak detector"`` for a Preshape (cedar's gate of the trace update).
+    """
 
     source: Element
     target: Element
     couplings: tuple[Coupling, ...] = ()
+    read: str = "output"
+    slot: str = "input"
 
     def describe(self) -> str:
         """``'a' -> StaticGain -> 'b'``."""
@@ -105,21 +112,39 @@ class Architecture:
         return element
 
     def connect(
-        self, source: Element | str, target: Element | str, *couplings: Coupling
+        self,
+        source: Element | str,
+        target: Element | str,
+        *couplings: Coupling,
+        read: str = "output",
+        slot: str = "input",
     ) -> Connection:
-        """Feed ``source``'s output through ``couplings`` into ``target``; return the connection."""
+        """Feed ``source``'s output (or ``read="activation"``) through ``couplings`` into the
+        ``slot`` of ``target``; return the connection."""
         source, target = self._resolve(source), self._resolve(target)
         if not target.accepts_input:
             raise WiringError(
                 f"cannot connect '{source.name}' -> '{target.name}': '{target.name}' is a "
                 f"{type(target).__name__}, which takes no input; connect into a field or preshape"
             )
+        if read not in ("output", "activation") or (
+            read == "activation" and not hasattr(source, "activation")
+        ):
+            raise WiringError(
+                f"connection '{source.name}' -> '{target.name}': read must be 'output' or, for "
+                f"fields and traces, 'activation'; got {read!r}"
+            )
+        if slot not in target.input_slots:
+            raise WiringError(
+                f"connection '{source.name}' -> '{target.name}': '{target.name}' has no input "
+                f"slot {slot!r}; its slots are {list(target.input_slots)}"
+            )
         for c in couplings:
             if not isinstance(c, Coupling):
                 raise WiringError(
                     f"connection '{source.name}' -> '{target.name}': {c!r} is not a coupling"
                 )
-        connection = Connection(source, target, tuple(couplings))
+        connection = Connection(source, target, tuple(couplings), read, slot)
         self._check_shapes(connection)
         self._connections.append(connection)
         self._structure_changed = True
@@ -143,7 +168,7 @@ class Architecture:
             except ShapeMismatchError as exc:
                 raise ShapeMismatchError(f"connection {connection.describe()}: {exc}") from None
             trail.append(f"{type(c).__name__} {shape}")
-        target_shape = connection.target.shape
+        target_shape = connection.target.shape if connection.slot == "input" else ()
         if shape != target_shape and shape != ():
             raise ShapeMismatchError(
                 f"connection {connection.describe()}: the input arrives with shape {shape} "

@@ -48,6 +48,7 @@ class Element(Parametrised):
     kind = "element"
     has_state = False  # True for elements with their own dynamics (fields, memory traces)
     accepts_input = False
+    input_slots: tuple[str, ...] = ()
 
     def __init__(self, name: str) -> None:
         if not isinstance(name, str) or not name:

@@ -27,6 +27,7 @@ class NeuralField(Element):
     kind = "field"
     has_state = True
     accepts_input = True
+    input_slots = ("input",)
     parameters = (
         "sizes",
         "tau",

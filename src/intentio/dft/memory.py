@@ -15,11 +15,15 @@ class Preshape(Element):
 
     ``P += dt/tau_build (-P + I) s(I) - dt/tau_decay P (1 - s(I))``, where ``I`` is the summed
     input and ``s`` an AbsSigmoid(threshold, beta) (cedar: 0.5, 1000). The output is ``P``.
+
+    Inputs connected to the ``"peak detector"`` slot (0-D) multiply the whole update, so the
+    trace only learns while that signal is on (cedar's peak-detector gate).
     """
 
     kind = "preshape"
     has_state = True
     accepts_input = True
+    input_slots = ("input", "peak detector")
     parameters = ("sizes", "tau_build", "tau_decay", "threshold", "beta")
 
     def __init__(

@@ -240,6 +240,8 @@ class TraceUpdate:
         )
         self.inp = np.zeros(trace.sizes, dtype=dtype)
         self.constant = np.zeros(trace.sizes, dtype=dtype)
+        self.gate = np.ones((), dtype=dtype)
+        self.gated = False
         self.on = np.empty(trace.sizes, dtype=dtype)
         self.scratch = np.empty(trace.sizes, dtype=dtype)
         self.build = dt / trace.tau_build
@@ -251,10 +253,10 @@ class TraceUpdate:
         """``P += dt/tau_build (I - P) s(I) - dt/tau_decay P (1 - s(I))``."""
         p, on = self.p, self.on
         self.sigmoid.apply(self.inp, out=on, scratch=self.scratch)
-        growth = (self.inp - p) * on * self.build
-        fading = p * (1.0 - on) * self.decay
-        p += growth
-        p -= fading
+        change = (self.inp - p) * on * self.build - p * (1.0 - on) * self.decay
+        if self.gated:
+            change *= self.gate
+        p += change
 
 
 def _is_constant(connection) -> bool:
@@ -287,7 +289,11 @@ class NumpyStepper:
                 constant_sink[f.name] = (group, k)
         for t in self.traces:
             self.input_of[t.trace.name] = t.inp
+            self.input_of[(t.trace.name, "peak detector")] = t.gate
             constant_sink[t.trace.name] = (t, None)
+            t.gated = any(
+                c.target is t.trace and c.slot == "peak detector" for c in architecture.connections
+            )
         sources = [e for e in elements if e.kind == "source"]
         for s in sources:
             s.prepare(architecture.time)
@@ -295,7 +301,7 @@ class NumpyStepper:
         self.plans = []
         group_of = {f.name: g for g in self.groups for f in g.fields}
         for c in architecture.connections:
-            matrix = _self_connection_matrix(c)
+            matrix = _self_connection_matrix(c) if c.read == "output" else None
             if matrix is not None and group_of[c.target.name].absorb_self_connection(matrix):
                 continue
             shape = c.source.shape
@@ -303,7 +309,9 @@ class NumpyStepper:
             for coupling in c.couplings:
                 chain.append(coupling.build(shape, architecture, dtype))
                 shape = tuple(coupling.resolve_shape(shape, architecture))
-            if _is_constant(c):
+            source_array = c.source.activation if c.read == "activation" else c.source.output
+            target_key = c.target.name if c.slot == "input" else (c.target.name, c.slot)
+            if _is_constant(c) and c.slot == "input":
                 x = c.source.output
                 for apply in chain:
                     x = apply(x)
@@ -313,8 +321,9 @@ class NumpyStepper:
                 else:
                     sink.add_constant_input(index, x)
             else:
-                self.plans.append((c.source.output, tuple(chain), self.input_of[c.target.name]))
+                self.plans.append((source_array, tuple(chain), self.input_of[target_key]))
         self.trace_inputs = [(t.inp, t.constant) for t in self.traces]
+        self.gates = [t.gate for t in self.traces if t.gated]
 
     def run(self, steps: int) -> None:
         """Advance the architecture by ``steps`` Euler steps."""
@@ -324,7 +333,7 @@ class NumpyStepper:
         for recorder in recorders:
             recorder.begin()
         groups, traces, plans = self.groups, self.traces, self.plans
-        trace_inputs, timed = self.trace_inputs, self.timed_sources
+        trace_inputs, timed, gates = self.trace_inputs, self.timed_sources, self.gates
         for _ in range(steps):
             if timed:
                 now = arch.time
@@ -334,6 +343,8 @@ class NumpyStepper:
                 group.begin()
             for buffer, constant in trace_inputs:
                 np.copyto(buffer, constant)
+            for gate in gates:
+                gate.fill(0.0)
             for source, chain, target in plans:
                 x = source
                 for apply in chain:
