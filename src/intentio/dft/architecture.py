@@ -84,6 +84,7 @@ class Architecture:
         self.backend = backend
         self.blas_threads = blas_threads
         self._elements: dict[str, Element] = {}
+        self.metadata: dict[str, object] = {}  # free-form facts, e.g. where a file came from
         self._connections: list[Connection] = []
         self._recorders: list[Recorder] = []
         self._stepper = None
