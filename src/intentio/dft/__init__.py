@@ -16,6 +16,7 @@ True
 """
 
 from .architecture import Architecture, Connection
+from .cedar import CedarFormatError, UnsupportedStepError, load_cedar, save_cedar
 from .couplings import (
     ComponentMultiply,
     Convolution,
@@ -46,6 +47,10 @@ from .sources import Boost, ExternalInput, GaussInput, Source, TimedBoost
 
 __all__ = [
     "AbsSigmoid",
+    "CedarFormatError",
+    "UnsupportedStepError",
+    "load_cedar",
+    "save_cedar",
     "Architecture",
     "Boost",
     "BoxKernel",
