@@ -49,6 +49,91 @@ def dft_demo(
     console.print(f"wrote {path}")
 
 
+@dft_app.command("info")
+def dft_info(file: Path = typer.Argument(..., help="A cedar architecture (.json).")) -> None:
+    """Elements, shapes, connections, dt and unsupported steps of a cedar file."""
+    from intentio.dft import UnsupportedStepError
+
+    try:
+        arch = _load(file, unknown="external")
+    except UnsupportedStepError:  # pragma: no cover - unknown="external" does not raise it
+        raise
+    console.print(arch.summary())
+    console.print(f"dt = {arch.dt} ms ({arch.metadata['dt_from']})")
+    for p in arch.metadata["placeholders"]:
+        console.print(
+            f"unsupported step '{p['name']}' ({p['type']}): replaced by an "
+            f"ExternalInput of shape {tuple(p['shape'])}"
+        )
+    for name in arch.metadata["sinks"]:
+        console.print(f"unsupported step '{name}': consumes outputs; ignored")
+
+
+@dft_app.command("run")
+def dft_run(
+    file: Path = typer.Argument(..., help="A cedar architecture (.json)."),
+    steps: int = typer.Option(..., "--steps", help="Euler steps to run."),
+    seed: int = typer.Option(0, help="Seed of the noise."),
+    record: str = typer.Option("", help="Comma-separated element names (default: all fields)."),
+    out: Path = typer.Option(Path("dft-run"), help="Output directory."),
+    plot: bool = typer.Option(False, "--plot", help="Write a PNG per recorded element."),
+    interval: float = typer.Option(0.0, help="Recording interval in ms (default: ~200 frames)."),
+) -> None:
+    """Run a cedar file; save the HDF5 recording (and plots) to OUT."""
+    from rich.progress import Progress
+
+    from intentio.dft import ParameterError, Recorder, UnknownElementError
+
+    arch = _load(file, unknown="error", seed=seed)
+    names = [n.strip() for n in record.split(",") if n.strip()] or [
+        e.name for e in arch if e.has_state
+    ]
+    every = interval or max(arch.dt, round(steps / 200) * arch.dt)
+    try:
+        recorder = Recorder(arch, names, interval=every)
+    except (UnknownElementError, ParameterError) as exc:
+        _fail(str(exc))
+    chunk = max(1, steps // 100)
+    with Progress(console=console, transient=True) as progress:
+        task = progress.add_task("simulating", total=steps)
+        done = 0
+        while done < steps:
+            n = min(chunk, steps - done)
+            arch.run(steps=n)
+            done += n
+            progress.update(task, completed=done, description=f"t = {arch.time:.0f} ms")
+    out.mkdir(parents=True, exist_ok=True)
+    path = recorder.save(out / "recording.h5")
+    console.print(f"ran {steps} steps ({arch.time:.0f} ms); wrote {path}")
+    if plot:
+        from intentio.viz import plot_recording
+
+        recording = recorder.recording()
+        for name in names:
+            figure = plot_recording(
+                recording, out / "figures" / f"{_file_name(name)}.png", names=[name]
+            )
+            console.print(f"wrote {figure}")
+
+
+def _load(file: Path, **kwargs):
+    from intentio.dft import CedarFormatError, load_cedar
+
+    try:
+        return load_cedar(file, **kwargs)
+    except CedarFormatError as exc:
+        _fail(str(exc))
+
+
+def _fail(message: str) -> None:
+    console.print(f"[red]error:[/red] {message}", highlight=False)
+    raise typer.Exit(code=1)
+
+
+def _file_name(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
+
+
 def _count_peaks(activation) -> int:
     above = (activation > 0).astype(int)
     return int(((above[1:] - above[:-1]) == 1).sum() + above[0])
