@@ -30,9 +30,6 @@ if TYPE_CHECKING:
     from .architecture import Architecture
 
 
-SMALL_NOISE_STACK = 4096
-
-
 def _lateral_signature(field: NeuralField) -> tuple:
     if not field.sizes:  # nodes: self-excitation is a per-node scalar, any kernels can stack
         return ()
@@ -91,17 +88,8 @@ class FieldGroup:
         self.constant = self.resting  # becomes an array when constant inputs are added
         q = np.array([f.input_noise_gain for f in fields])
         self.noise_scale = per_field_value(math.sqrt(dt) / tau * q)
-        # Measured: for small stacks one rng.normal call with the scale beats drawing into a
-        # buffer and scaling; for large ones float32 draws into a buffer are cheapest (the
-        # state keeps the architecture's dtype; cedar itself runs float32 throughout).
-        self.noise = None
-        self.noise_in_one_call = False
-        if np.any(q > 0):
-            self.noise_in_one_call = (
-                isinstance(self.noise_scale, float) and self.u.size <= SMALL_NOISE_STACK
-            )
-            if not self.noise_in_one_call:
-                self.noise = np.empty(stack, dtype=np.float32)
+        self.noisy = bool(np.any(q > 0))
+        self.noise: np.ndarray | None = None  # a view into the stepper's noise buffer
         glob = np.array([f.global_inhibition for f in fields])
         self.global_inhibition = per_field_value(glob) if np.any(glob != 0) else None
         self.sum_axes = tuple(range(1, len(self.shape) + 1))
@@ -178,7 +166,7 @@ class FieldGroup:
         else:
             np.copyto(self.inp, self.constant)
 
-    def update(self, rng: np.random.Generator) -> None:
+    def update(self) -> None:
         """Move every field of the stack from t to t + dt (``inp`` holds the summed inputs)."""
         inp, out, u = self.inp, self.out, self.u
         if self.global_inhibition is not None:
@@ -192,10 +180,7 @@ class FieldGroup:
         inp -= u
         inp *= self.rate
         u += inp
-        if self.noise_in_one_call:
-            u += rng.normal(0.0, self.noise_scale, u.shape)
-        elif self.noise is not None:
-            rng.standard_normal(out=self.noise, dtype=np.float32)
+        if self.noise is not None:
             self.noise *= self.noise_scale
             u += self.noise
         self._compute_output()
@@ -280,6 +265,15 @@ class NumpyStepper:
             if isinstance(element, NeuralField):
                 by_key[_group_key(element)].append(element)
         self.groups = [FieldGroup(fields, dt, dtype) for fields in by_key.values()]
+        # All noise of a step comes from one draw, laid out group after group: one call is
+        # cheaper than one per group, and an accelerated backend can draw many steps at once
+        # and still consume exactly the same numbers.
+        noisy = [g for g in self.groups if g.noisy]
+        self.noise = np.empty(sum(g.u.size for g in noisy))
+        start = 0
+        for g in noisy:
+            g.noise = self.noise[start : start + g.u.size].reshape(g.u.shape)
+            start += g.u.size
         self.traces = [TraceUpdate(e, dt, dtype) for e in elements if isinstance(e, Preshape)]
         self.input_of: dict[str, np.ndarray] = {}
         constant_sink = {}
@@ -332,7 +326,7 @@ class NumpyStepper:
         recorders = arch._recorders
         for recorder in recorders:
             recorder.begin()
-        groups, traces, plans = self.groups, self.traces, self.plans
+        groups, traces, plans, noise = self.groups, self.traces, self.plans, self.noise
         trace_inputs, timed, gates = self.trace_inputs, self.timed_sources, self.gates
         for _ in range(steps):
             if timed:
@@ -350,8 +344,10 @@ class NumpyStepper:
                 for apply in chain:
                     x = apply(x)
                 np.add(target, x, out=target)
+            if noise.size:
+                rng.standard_normal(out=noise)
             for group in groups:
-                group.update(rng)
+                group.update()
             for trace in traces:
                 trace.update()
             arch.step_count += 1
