@@ -16,7 +16,8 @@ import time
 import numpy as np
 
 from intentio.dft import Architecture, GaussInput, GaussKernel, NeuralField, WeightMatrix
-from intentio.dft.demos import REGIMES, regime_field, stimuli_for
+from intentio.dft.demos import REGIMES, regime_field, robotics_shaped_architecture, stimuli_for
+from intentio.dft.numba_stepper import numba_available
 
 
 def timed_run(arch: Architecture, steps: int, repeats: int) -> float:
@@ -98,40 +99,83 @@ REFERENCE_US = {
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats")
-    parser.add_argument("--noise", type=float, default=1.0, help="noise gain of the fields")
+    parser.add_argument(
+        "--noise",
+        type=float,
+        default=0.0,
+        help="noise gain of the public-design fields (the study used 0)",
+    )
+    parser.add_argument("--backends", default="numpy,numba", help="comma-separated")
     args = parser.parse_args()
     steps, repeats = (400, 3) if args.quick else (2000, 5)
+    backends = [b for b in args.backends.split(",") if b]
+    if "numba" in backends and not numba_available():
+        print("(numba not installed: numpy only)\n")
+        backends = [b for b in backends if b != "numba"]
+    columns = " | ".join(f"{b} µs" for b in backends)
 
-    print(f"## Single elements (one step, float64, one thread, {repeats} runs)\n")
-    print("| element | neurons | µs/step | ENGINE_NOTES µs | ratio |")
-    print("|---|---:|---:|---:|---:|")
+    print(f"## Single elements (one step, float64, one thread, noise 0.1, {repeats} runs)\n")
+    print(f"| element | neurons | {columns} | ENGINE_NOTES µs | numpy ratio |")
+    print("|---|---:|" + "---:|" * len(backends) + "---:|---:|")
     for kind, ref in REFERENCE_US.items():
-        arch, neurons = single(kind)
-        sec = timed_run(arch, steps if neurons < 10**4 else steps // 4, repeats)
-        print(f"| {kind} | {neurons} | {sec * 1e6:.1f} | {ref:.1f} | {sec * 1e6 / ref:.2f} |")
+        cells = []
+        for backend in backends:
+            arch, neurons = single(kind)
+            arch.backend = backend
+            cells.append(timed_run(arch, steps if neurons < 10**4 else steps // 4, repeats))
+        print(
+            f"| {kind} | {neurons} | "
+            + " | ".join(f"{c * 1e6:.1f}" for c in cells)
+            + f" | {ref:.1f} | {cells[0] * 1e6 / ref:.2f} |"
+        )
 
     print(
         f"\n## Public design: N independent 1-D fields, {steps} steps, median of {repeats}"
-        f" (noise gain {args.noise})\n"
+        f" (noise gain {args.noise}), steps/s\n"
     )
-    print("| regime | size | N | steps/s | neuron-updates/s |")
-    print("|---|---:|---:|---:|---:|")
+    print(f"| regime | size | N | {' | '.join(backends)} | neuron-updates/s (fastest) |")
+    print("|---|---:|---:|" + "---:|" * len(backends) + "---:|")
     for regime in REGIMES:
         for size in (100, 500):
             for count in (5, 10, 50, 100):
-                arch = independent_fields(count, size, regime, args.noise)
-                sec = timed_run(arch, steps, repeats)
+                rates = []
+                for backend in backends:
+                    arch = independent_fields(count, size, regime, args.noise)
+                    arch.backend = backend
+                    rates.append(1 / timed_run(arch, steps, repeats))
                 print(
-                    f"| {regime} | {size} | {count} | {1 / sec:,.0f} | {count * size / sec:,.3g} |"
+                    f"| {regime} | {size} | {count} | "
+                    + " | ".join(f"{r:,.0f}" for r in rates)
+                    + f" | {max(rates) * count * size:,.3g} |"
                 )
 
-    print("\n## 2-D fields\n")
-    print("| field | steps/s | neuron-updates/s |")
-    print("|---|---:|---:|")
+    print("\n## 2-D fields (noise 0.1), steps/s\n")
+    print(f"| field | {' | '.join(backends)} |")
+    print("|---|" + "---:|" * len(backends))
     for kind in ("2-D 100x100", "2-D 200x200"):
-        arch, neurons = single(kind)
-        sec = timed_run(arch, steps // 4, repeats)
-        print(f"| {kind} | {1 / sec:,.0f} | {neurons / sec:,.3g} |")
+        rates = []
+        for backend in backends:
+            arch, neurons = single(kind)
+            arch.backend = backend
+            rates.append(1 / timed_run(arch, steps // 4, repeats))
+        print(f"| {kind} | " + " | ".join(f"{r:,.0f}" for r in rates) + " |")
+
+    print("\n## DFT-robotics-shaped architecture, steps/s\n")
+    arch = robotics_shaped_architecture()
+    sizes = (
+        f"{len(arch.elements)} elements, {len(arch.connections)} connections, "
+        f"{sum(int(np.prod(e.shape)) for e in arch if e.has_state)} neurons"
+    )
+    print(f"({sizes}; dt = {arch.dt} ms)\n")
+    print("| backend | steps/s | speed-up over numpy |")
+    print("|---|---:|---:|")
+    base = None
+    for backend in backends:
+        arch = robotics_shaped_architecture()
+        arch.backend = backend
+        rate = 1 / timed_run(arch, steps // 4, repeats)
+        base = base or rate
+        print(f"| {backend} | {rate:,.0f} | {rate / base:.2f} |")
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ PHASES = ("with_stimulus", "without_stimulus")
 
 
 @cache
-def peaks(sim_id: str, activation: str, convention: str) -> dict[str, float]:
+def peaks(sim_id: str, activation: str, convention: str, backend: str) -> dict[str, float]:
     return simulate(SIMS[sim_id], activation, convention, FIXED)
 
 
@@ -37,7 +37,7 @@ def test_reference_has_all_simulations():
 
 @pytest.mark.parametrize("phase", PHASES)
 @pytest.mark.parametrize("sim_id", sorted(SIMS))
-def test_matches_every_framework(sim_id: str, phase: str):
+def test_matches_every_framework(sim_id: str, phase: str, backend: str):
     reported = SIMS[sim_id]["peaks"]
     checked = 0
     for key, values in reported.items():
@@ -51,13 +51,13 @@ def test_matches_every_framework(sim_id: str, phase: str):
         assert activation in SIGMOIDS, key
         expected = values[phase]
         if framework.startswith("cedar"):
-            got = peaks(sim_id, activation, "cedar")[phase]
+            got = peaks(sim_id, activation, "cedar", backend)[phase]
             assert abs(got - expected) <= 2e-4, (key, got, expected)
         elif framework == "dnfc":
-            got = peaks(sim_id, activation, "cosivina")[phase]
+            got = peaks(sim_id, activation, "cosivina", backend)[phase]
             assert float(f"{got:.6g}") == expected, (key, got, expected)
         else:
-            got = peaks(sim_id, activation, "cosivina")[phase]
+            got = peaks(sim_id, activation, "cosivina", backend)[phase]
             assert abs(got - expected) <= 1e-9, (key, got, expected)
         checked += 1
     assert checked == 12  # 6 cedar, 3 dnfc, cosivina, 2 cosivina-python

@@ -140,7 +140,9 @@ def test_preshape_builds_and_decays_like_the_closed_form():
     assert trace.activation[0] == pytest.approx(start * decay**steps, rel=1e-12)
 
 
-def test_float32_runs_close_to_float64():
+def test_float32_runs_close_to_float64(backend):
+    if backend == "numba":
+        pytest.skip("the numba backend is float64 only")
     results = []
     for dtype in (np.float64, np.float32):
         arch = Architecture(dt=1.0, seed=0, dtype=dtype)
@@ -162,7 +164,9 @@ def test_float32_runs_close_to_float64():
     np.testing.assert_allclose(results[0], results[1], atol=1e-3)
 
 
-def test_self_connection_folded_into_lateral_matrix_matches_plain_coupling():
+def test_self_connection_folded_into_lateral_matrix_matches_plain_coupling(backend):
+    if backend == "numba":
+        pytest.skip("folding is a detail of the numpy stepper")
     from intentio.dft import StaticGain, WeightMatrix
 
     weights = -0.8 * (np.ones((6, 6)) - np.eye(6))

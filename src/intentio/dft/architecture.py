@@ -27,7 +27,8 @@ from .parameters import Parametrised, modification_stamp
 if TYPE_CHECKING:
     from .recording import Recorder
 
-BACKENDS = ("numpy",)
+BACKENDS = ("numpy", "numba")
+DEFAULT_BACKEND = "numpy"  # the reference; tests switch it to run the engine suite on both
 
 
 @dataclass(frozen=True)
@@ -69,15 +70,25 @@ class Architecture:
         dt: float = 1.0,
         seed: int | None = 0,
         dtype=np.float64,
-        backend: str = "numpy",
+        backend: str | None = None,
         blas_threads: int | None = 1,
     ) -> None:
         if not dt > 0:
             raise ParameterError(f"Architecture: dt must be > 0 ms, got {dt}")
+        backend = DEFAULT_BACKEND if backend is None else backend
         if backend not in BACKENDS:
             raise ParameterError(
                 f"Architecture: backend must be one of {BACKENDS}, got {backend!r}"
             )
+        if backend == "numba":
+            from .numba_stepper import numba_available
+
+            if not numba_available():
+                raise ParameterError(
+                    "Architecture(backend='numba') needs numba: pip install 'intentio[fast]'"
+                )
+            if np.dtype(dtype) != np.float64:
+                raise ParameterError("the numba backend runs float64 only; use dtype=float64")
         self._dt = float(dt)
         self.seed = seed
         self.dtype = np.dtype(dtype)
@@ -261,7 +272,12 @@ class Architecture:
             self._check_shapes(connection)
         self._warn_unconnected()
         _limit_threads(self.blas_threads)
-        self._stepper = NumpyStepper(self)
+        if self.backend == "numba":
+            from .numba_stepper import NumbaStepper
+
+            self._stepper = NumbaStepper(self)
+        else:
+            self._stepper = NumpyStepper(self)
         self._structure_changed = False
         self._compiled_stamp = modification_stamp()
         self._compiled_fingerprint = self._fingerprint()

@@ -1,0 +1,616 @@
+"""The numba backend: the architecture compiled into a program for one cached interpreter.
+
+``Architecture(backend="numba")`` (``pip install intentio[fast]``). Nodes, node arrays, 1-D
+fields and every gain, projection, flip, weight matrix and multiplication run inside
+:func:`~intentio.dft.numba_kernels.run_program`, many steps per call. Lateral interactions of
+2-D/3-D (and FFT-sized 1-D) fields and the convolution couplings stay numpy code (BLAS and FFT
+beat hand loops there); when an architecture has any, the interpreter runs one step per call
+after them. Noise rows are drawn by the architecture's numpy generator in the same layout as the
+reference stepper, so both backends agree to rounding error.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .convolution import ConvolutionOperator
+from .couplings import (
+    ComponentMultiply,
+    Convolution,
+    FieldConvolution,
+    Flip,
+    Projection,
+    StaticGain,
+    WeightMatrix,
+)
+from .field import NeuralField
+from .memory import Preshape
+from .sigmoids import AbsSigmoid, ExpSigmoid
+from .sources import TimedBoost
+from .stepper import _group_key, _is_constant
+
+if TYPE_CHECKING:
+    from .architecture import Architecture
+
+NUMPY_ONLY = (Convolution, FieldConvolution)
+BLOCK = 64  # steps whose noise is drawn at once
+
+
+def numba_available() -> bool:
+    """True when numba can be imported."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+class _Program:
+    """Collects memory regions and ops while an architecture is translated."""
+
+    def __init__(self) -> None:
+        from . import numba_kernels as kernels
+
+        self.k = kernels
+        self.size = 0
+        self.initial: list[tuple[int, np.ndarray]] = []
+        self.ops: list[list[int]] = []
+        self.fops: list[list[float]] = []
+        self.idx: list[np.ndarray] = []
+        self.idx_size = 0
+        self.mats: list[np.ndarray] = []
+        self.mats_size = 0
+
+    def alloc(self, n: int, value: np.ndarray | float | None = None) -> int:
+        offset = self.size
+        self.size += int(n)
+        if value is not None:
+            self.initial.append((offset, np.broadcast_to(np.asarray(value, float), (n,)).copy()))
+        return offset
+
+    def index(self, array: np.ndarray) -> int:
+        offset = self.idx_size
+        self.idx.append(np.asarray(array, dtype=np.int64).ravel())
+        self.idx_size += self.idx[-1].size
+        return offset
+
+    def matrix(self, array: np.ndarray) -> int:
+        offset = self.mats_size
+        self.mats.append(np.asarray(array, dtype=np.float64).ravel())
+        self.mats_size += self.mats[-1].size
+        return offset
+
+    def op(self, code: int, *ints: int, floats: tuple[float, ...] = ()) -> None:
+        row = [code, *[int(i) for i in ints]]
+        row += [0] * (self.k.WIDTH - len(row))
+        self.ops.append(row)
+        self.fops.append(list(floats) + [0.0] * (4 - len(floats)))
+
+    def arrays(self):
+        ops = np.array(self.ops, dtype=np.int64).reshape(-1, self.k.WIDTH)
+        fops = np.array(self.fops, dtype=np.float64).reshape(-1, 4)
+        idx = np.concatenate(self.idx) if self.idx else np.zeros(1, np.int64)
+        mats = np.concatenate(self.mats) if self.mats else np.zeros(1)
+        return ops, fops, idx, mats
+
+
+@dataclass
+class _Block:
+    """Memory of one stack of fields (the grouping of the reference stepper)."""
+
+    fields: list[NeuralField]
+    u: int
+    f: int
+    inp: int
+    const: int
+    ext: int | None
+    n: int  # samples in the whole stack
+    size: int  # samples per field
+    operator: ConvolutionOperator | None
+    big: bool  # lateral interaction computed by numpy between interpreter calls
+
+
+class NumbaStepper:
+    """Executes an architecture with the compiled interpreter (see the module docstring)."""
+
+    def __init__(self, architecture: Architecture) -> None:
+        if architecture.dtype != np.float64:
+            raise ValueError("the numba backend runs float64 only")
+        self.architecture = architecture
+        self.p = p = _Program()
+        dt = architecture.dt
+        elements = list(architecture.elements.values())
+        by_key: dict[tuple, list[NeuralField]] = defaultdict(list)
+        for e in elements:
+            if isinstance(e, NeuralField):
+                by_key[_group_key(e)].append(e)
+        self.groups = list(by_key.values())
+        connections = architecture.connections
+        numpy_chains = [
+            c for c in connections if any(isinstance(k, NUMPY_ONLY) for k in c.couplings)
+        ]
+        needs_ext = {c.target.name for c in numpy_chains}
+        # -- memory: fields group by group (stacks stay contiguous for numpy's lateral ops)
+        self.u, self.f, self.inp, self.const, self.ext = {}, {}, {}, {}, {}
+        self.numpy_laterals = []
+        self.blocks = []
+        lateral_ops = []
+        noise_column = 0
+        self.noise_size = 0
+        noise_of = {}
+        for fields in self.groups:
+            size = int(np.prod(fields[0].sizes))
+            count = len(fields)
+            u0 = np.concatenate([_state(f, f.sizes).ravel() for f in fields])
+            u_block = p.alloc(size * count, u0)
+            f_block = p.alloc(size * count)
+            inp_block = p.alloc(size * count)
+            const_block = p.alloc(size * count)
+            operator = None
+            first = fields[0]
+            if first.sizes and first.lateral_kernels:
+                operator = ConvolutionOperator(
+                    first.sizes,
+                    first.lateral_kernels,
+                    first.borders(),
+                    first.convolution,
+                    owner=f"field '{first.name}'",
+                )
+            # the interpreter runs scalar, dense (1-D) and separable 2-D laterals with BLAS;
+            # FFT-sized and 3-D ones stay numpy code between interpreter calls
+            big = operator is not None and not (
+                operator.method in ("scalar", "dense")
+                or (operator.method == "separable" and len(first.sizes) == 2)
+            )
+            ext_block = None
+            if big or any(f.name in needs_ext for f in fields):
+                ext_block = p.alloc(size * count)
+            if big:
+                self.numpy_laterals.append((operator, f_block, ext_block, count, first.sizes))
+            if first.input_noise_gain > 0:
+                for k, f in enumerate(fields):
+                    noise_of[f.name] = noise_column + k * size
+                noise_column += size * count
+            self.blocks.append(
+                _Block(
+                    fields,
+                    u_block,
+                    f_block,
+                    inp_block,
+                    const_block,
+                    ext_block,
+                    size * count,
+                    size,
+                    operator,
+                    big,
+                )
+            )
+            for k, f in enumerate(fields):
+                off = k * size
+                self.u[f.name] = (u_block + off, size)
+                self.f[f.name] = (f_block + off, size)
+                self.inp[f.name] = (inp_block + off, size)
+                self.const[f.name] = (const_block + off, size, f.resting_level)
+                if ext_block is not None:
+                    self.ext[f.name] = (ext_block + off, size)
+                lateral_ops.append((f, operator, big))
+        self.noise_size = noise_column
+        self.traces = [e for e in elements if isinstance(e, Preshape)]
+        self.gate = {}
+        for t in self.traces:
+            size = int(np.prod(t.sizes))
+            self.u[t.name] = (p.alloc(size, _state(t, t.sizes).ravel()), size)
+            self.f[t.name] = self.u[t.name]
+            self.inp[t.name] = (p.alloc(size), size)
+            self.const[t.name] = (p.alloc(size), size, 0.0)
+            if t.name in needs_ext:
+                self.ext[t.name] = (p.alloc(size), size)
+            self.gate[t.name] = p.alloc(1, 0.0)
+        self.sources = [e for e in elements if e.kind == "source"]
+        for s in self.sources:
+            s.prepare(architecture.time)
+            value = np.asarray(s.output, dtype=float)
+            self.f[s.name] = (p.alloc(value.size, value.ravel()), value.size)
+        self.program_constants(connections)
+        # -- the per-step program -----------------------------------------------------------
+        k = p.k
+        for s in self.sources:
+            if isinstance(s, TimedBoost):
+                p.op(k.TIMED, self.f[s.name][0], floats=(s.strength, s.start, s.end))
+        for b in self.blocks:
+            p.op(k.COPY, b.inp, b.const, b.n)
+            if b.ext is not None:
+                p.op(k.ADD, b.inp, b.ext, b.n)
+        for t in self.traces:
+            p.op(k.COPY, self.inp[t.name][0], self.const[t.name][0], self.inp[t.name][1])
+            if t.name in self.ext:
+                p.op(k.ADD, self.inp[t.name][0], self.ext[t.name][0], self.inp[t.name][1])
+        gated = {c.target.name for c in connections if c.slot == "peak detector"}
+        for name in gated:
+            p.op(k.FILL, self.gate[name], 0, 1, floats=(0.0,))
+        scalar_links: list[tuple[int, int, float]] = []  # (target, source, gain)
+        folded_global = set()
+        for b in self.blocks:
+            op_ = b.operator
+            if not b.fields[0].sizes:
+                for f in b.fields:
+                    c = sum(kern.centre_value() for kern in f.lateral_kernels)
+                    if c:
+                        scalar_links.append((self.inp[f.name][0], self.f[f.name][0], c))
+            elif op_ is None or b.big:
+                continue
+            elif op_.method == "scalar":
+                p.op(k.SCALE_ADD, b.inp, b.f, b.n, floats=(op_.scale,))
+            elif op_.method == "dense":
+                matrix = op_.matrix_t.copy()
+                glob = {f.global_inhibition for f in b.fields}
+                if len(glob) == 1:  # as the reference stepper: c_glob folded into the matrix
+                    matrix += glob.pop()
+                    folded_global.update(f.name for f in b.fields)
+                scratch = p.alloc(b.n)
+                p.op(
+                    k.MATMUL_ADD,
+                    b.inp,
+                    b.f,
+                    len(b.fields),
+                    b.size,
+                    b.size,
+                    p.matrix(matrix),
+                    scratch,
+                )
+            else:  # separable 2-D
+                rows, cols = b.fields[0].sizes
+                scratch = p.alloc(2 * b.size)
+                for left, right in op_._bands:
+                    p.op(
+                        k.SEPARABLE2D,
+                        b.inp,
+                        b.f,
+                        len(b.fields),
+                        rows,
+                        cols,
+                        p.matrix(left),
+                        p.matrix(right),
+                        scratch,
+                    )
+        self.numpy_plans = []
+        chains = []
+        for c in connections:
+            if _is_constant(c) and c.slot == "input":
+                continue
+            if c in numpy_chains:
+                self.numpy_plans.append(c)
+            elif (link := self._scalar_link(c)) is not None:
+                scalar_links.append(link)
+            else:
+                chains.append(c)
+        if scalar_links:  # every node-to-node gain in one op
+            pairs = np.array([(t, s_) for t, s_, _ in scalar_links], dtype=np.int64)
+            gains = np.array([g for _, _, g in scalar_links])
+            p.op(k.SPARSE, 0, 0, len(scalar_links), p.index(pairs), p.matrix(gains))
+        for c in chains:
+            self.program_chain(c)
+        for f, _, _ in lateral_ops:
+            if f.global_inhibition and f.name not in folded_global:
+                p.op(
+                    k.GLOBAL,
+                    self.inp[f.name][0],
+                    self.f[f.name][0],
+                    self.f[f.name][1],
+                    floats=(f.global_inhibition,),
+                )
+        for b in self.blocks:
+            for start, stop in _uniform_runs(b.fields, lambda f: (f.tau, f.input_noise_gain)):
+                first = b.fields[start]
+                scale = math.sqrt(dt) / first.tau * first.input_noise_gain
+                p.op(
+                    k.FIELD_UPDATE,
+                    b.u + start * b.size,
+                    b.inp + start * b.size,
+                    (stop - start) * b.size,
+                    noise_of.get(first.name, -1),
+                    floats=(dt / first.tau, scale),
+                )
+        for t in self.traces:
+            (u_off, size), inp_off = self.u[t.name], self.inp[t.name][0]
+            p.op(
+                k.TRACE_UPDATE,
+                u_off,
+                inp_off,
+                size,
+                self.gate[t.name] if t.name in gated else -1,
+                floats=(dt / t.tau_build, dt / t.tau_decay, t.threshold, 1.0 / t.beta),
+            )
+        for b in self.blocks:
+            runs = _uniform_runs(b.fields, lambda f: (f.sigmoid.beta, f.sigmoid.threshold))
+            for start, stop in runs:
+                self.program_sigmoid(
+                    b.fields[start],
+                    b.f + start * b.size,
+                    b.u + start * b.size,
+                    (stop - start) * b.size,
+                )
+        # -- memory and views ---------------------------------------------------------------
+        self.M = np.zeros(p.size)
+        for offset, values in p.initial:
+            self.M[offset : offset + values.size] = values
+        for name, (off, size, _) in self.const.items():
+            self.M[off : off + size] += self._constant_value(name)
+        self.ops, self.fops, self.idx, self.mats = p.arrays()
+        for f, _, _ in lateral_ops:  # outputs of the initial state, computed as every step does
+            view = self.view(self.f, f.name, f.sizes)
+            f.sigmoid.apply(self.view(self.u, f.name, f.sizes), out=view)
+        self._bind_views(elements)
+        self.numpy_closures = []
+        for c in self.numpy_plans:
+            chain, shape = [], c.source.shape
+            for coupling in c.couplings:
+                chain.append(coupling.build(shape, architecture, np.float64))
+                shape = tuple(coupling.resolve_shape(shape, architecture))
+            source = c.source.activation if c.read == "activation" else c.source.output
+            target = self.view(self.ext, c.target.name, c.target.shape)
+            self.numpy_closures.append((source, tuple(chain), target))
+        self.ext_views = [self.M[off : off + size] for off, size in self.ext.values()]
+        self.lateral_views = [
+            (
+                op,
+                self.M[fo : fo + n * int(np.prod(s))].reshape(n, *s),
+                self.M[eo : eo + n * int(np.prod(s))].reshape(n, *s),
+            )
+            for op, fo, eo, n, s in self.numpy_laterals
+        ]
+        self.per_step = bool(self.numpy_laterals or self.numpy_closures)
+        # noise rows for a block of steps, drawn at once (kept within ~L2 size)
+        rows = max(1, min(BLOCK, 32768 // max(1, self.noise_size)))
+        self.noise_buffer = np.empty((rows, max(1, self.noise_size)))
+
+    # -- translation helpers ---------------------------------------------------------------
+    def program_constants(self, connections) -> None:
+        """Constant inputs are summed once, as in the reference stepper."""
+        self._constants: dict[str, list[np.ndarray]] = defaultdict(list)
+        arch = self.architecture
+        for c in connections:
+            if _is_constant(c) and c.slot == "input":
+                x, shape = c.source.output, c.source.shape
+                for coupling in c.couplings:
+                    x = coupling.build(shape, arch, np.float64)(x)
+                    shape = tuple(coupling.resolve_shape(shape, arch))
+                self._constants[c.target.name].append(np.array(x, dtype=float))
+
+    def _constant_value(self, name: str) -> np.ndarray:
+        _, size, resting = self.const[name]
+        element = self.architecture[name]
+        total = np.broadcast_to(np.asarray(resting, float), element.shape).copy()
+        for value in self._constants.get(name, []):
+            total += value
+        return total.ravel()
+
+    def _scalar_link(self, c) -> tuple[int, int, float] | None:
+        """(target, source, gain) for a node-to-node connection made of gains only."""
+        into_node = c.slot == "peak detector" or c.target.shape == ()
+        if c.source.shape != () or not into_node:
+            return None
+        gain = 1.0
+        for coupling in c.couplings:
+            if not isinstance(coupling, StaticGain):
+                return None
+            gain *= coupling.gain
+        table = self.u if c.read == "activation" else self.f
+        target = (
+            self.gate[c.target.name] if c.slot == "peak detector" else self.inp[c.target.name][0]
+        )
+        return target, table[c.source.name][0], gain
+
+    def program_sigmoid(self, f: NeuralField, f_off: int, u_off: int, size: int) -> None:
+        k = self.p.k
+        s = f.sigmoid
+        if isinstance(s, AbsSigmoid):
+            kind = k.ABS_SIGMOID
+        elif isinstance(s, ExpSigmoid):
+            kind = k.EXP_SIGMOID
+        else:
+            kind = k.HEAVISIDE
+        inverse_beta = 1.0 / s.beta if s.beta else math.inf
+        self.p.op(k.SIGMOID, f_off, u_off, size, kind, floats=(s.beta, s.threshold, inverse_beta))
+
+    def program_chain(self, c) -> None:
+        """Ops that carry one connection from its source to its target's input sum."""
+        p, k = self.p, self.p.k
+        arch = self.architecture
+        table = self.u if c.read == "activation" else self.f
+        offset, size = table[c.source.name]
+        shape = c.source.shape
+        couplings = list(c.couplings)
+        fused_gain = None
+        if couplings and isinstance(couplings[-1], StaticGain):
+            fused_gain = couplings.pop().gain
+        for coupling in couplings:
+            out_shape = tuple(coupling.resolve_shape(shape, arch))
+            n_out = int(np.prod(out_shape))
+            out = p.alloc(n_out)
+            if isinstance(coupling, StaticGain):
+                p.op(k.SCALE, out, offset, n_out, floats=(coupling.gain,))
+            elif isinstance(coupling, Flip):
+                order = np.flip(np.arange(size).reshape(shape), axis=coupling.dims)
+                p.op(k.GATHER, out, offset, n_out, p.index(order))
+            elif isinstance(coupling, WeightMatrix):
+                p.op(k.MATVEC, out, offset, n_out, size, p.matrix(coupling.matrix))
+            elif isinstance(coupling, ComponentMultiply):
+                other_off, other_size = self.f[coupling.other]
+                p.op(k.MULTIPLY, out, offset, n_out, other_off, int(other_size == 1))
+            elif (
+                isinstance(coupling, Projection)
+                and size == 1
+                and all(
+                    isinstance(later, StaticGain)
+                    for later in couplings[couplings.index(coupling) :]
+                    if later is not coupling
+                )
+            ):
+                continue  # a node expanded and scaled: add it as a scalar everywhere
+            elif isinstance(coupling, Projection) and out_shape == ():
+                mode = {"sum": k.SUM, "max": k.MAX, "min": k.MIN, "mean": k.MEAN}
+                p.op(k.REDUCE_ALL, out, offset, size, mode[coupling.compression])
+            elif isinstance(coupling, Projection):
+                out = self._projection(coupling, offset, shape, out_shape, out)
+            else:  # pragma: no cover - guarded by NUMPY_ONLY
+                raise TypeError(type(coupling).__name__)
+            offset, size, shape = out, n_out, out_shape
+        if c.slot == "peak detector":
+            target, target_size = self.gate[c.target.name], 1
+        else:
+            target, target_size = self.inp[c.target.name]
+        if fused_gain is not None:
+            if size == target_size:
+                p.op(k.SCALE_ADD, target, offset, size, floats=(fused_gain,))
+                return
+            scaled = p.alloc(size)
+            p.op(k.SCALE, scaled, offset, size, floats=(fused_gain,))
+            offset = scaled
+        if size == target_size:
+            p.op(k.ADD, target, offset, size)
+        else:  # a node's output added everywhere
+            p.op(k.ADD_SCALAR, target, offset, target_size)
+
+    def _projection(self, proj: Projection, offset: int, shape, out_shape, out: int) -> int:
+        p, k = self.p, self.p.k
+        mapping = proj.dimension_mapping
+        dropped = [i for i, m in enumerate(mapping) if m is None]
+        kept = [i for i, m in enumerate(mapping) if m is not None]
+        reduced_shape = tuple(shape[i] for i in kept)
+        source = offset
+        if len(dropped) == 1 and _identity(mapping) and reduced_shape == tuple(out_shape):
+            axis = dropped[0]
+            outer, inner = int(np.prod(shape[:axis])), int(np.prod(shape[axis + 1 :]))
+            mode = {"sum": k.SUM, "max": k.MAX, "min": k.MIN, "mean": k.MEAN}[proj.compression]
+            p.op(
+                k.REDUCE_AXIS, out, offset, int(np.prod(out_shape)), outer, shape[axis], inner, mode
+            )
+            return out
+        if dropped:
+            coords = np.indices(shape).reshape(len(shape), -1)
+            reduced_index = (
+                np.ravel_multi_index(tuple(coords[i] for i in kept), reduced_shape)
+                if kept
+                else np.zeros(coords.shape[1], dtype=np.int64)
+            )
+            n_red = int(np.prod(reduced_shape))
+            reduced = (
+                out if reduced_shape == tuple(out_shape) and _identity(mapping) else p.alloc(n_red)
+            )
+            mode = {"sum": k.SUM, "max": k.MAX, "min": k.MIN, "mean": k.MEAN}[proj.compression]
+            p.op(
+                k.SCATTER, reduced, offset, n_red, p.index(reduced_index), int(np.prod(shape)), mode
+            )
+            if reduced == out:
+                return out
+            source = reduced
+        # gather: each output element reads the reduced element its kept coordinates name
+        out_coords = np.indices(out_shape).reshape(len(out_shape), -1)
+        if kept:
+            index = np.ravel_multi_index(tuple(out_coords[mapping[i]] for i in kept), reduced_shape)
+        else:
+            index = np.zeros(out_coords.shape[1], dtype=np.int64)
+        p.op(k.GATHER, out, source, int(np.prod(out_shape)), p.index(index))
+        return out
+
+    def view(self, table, name: str, shape) -> np.ndarray:
+        off, size = table[name][:2]
+        return self.M[off : off + size].reshape(shape)
+
+    def _bind_views(self, elements) -> None:
+        for e in elements:
+            if isinstance(e, NeuralField):
+                object.__setattr__(e, "_activation", self.view(self.u, e.name, e.sizes))
+                object.__setattr__(e, "_output", self.view(self.f, e.name, e.sizes))
+            elif isinstance(e, Preshape):
+                object.__setattr__(e, "_activation", self.view(self.u, e.name, e.sizes))
+            elif e.kind == "source":
+                object.__setattr__(e, "_output", self.view(self.f, e.name, e.shape))
+
+    # -- running ---------------------------------------------------------------------------
+    def run(self, steps: int) -> None:
+        """Advance the architecture by ``steps`` Euler steps."""
+        from .numba_kernels import run_program
+
+        arch = self.architecture
+        recorders = arch._recorders
+        for recorder in recorders:
+            recorder.begin()
+        done = 0
+        while done < steps:
+            block = min(len(self.noise_buffer), steps - done)
+            for r in recorders:  # end blocks where a recorder captures
+                block = min(block, r.every - arch.step_count % r.every)
+            noise = self.noise_buffer[:block]
+            if self.noise_size:
+                arch.rng.standard_normal(out=noise)
+            if self.per_step:
+                for i in range(block):
+                    self._numpy_phase()
+                    run_program(
+                        self.M,
+                        self.ops,
+                        self.fops,
+                        self.idx,
+                        self.mats,
+                        noise[i : i + 1],
+                        1,
+                        arch._time_base,
+                        arch.step_count - arch._step_base,
+                        arch.dt,
+                    )
+                    arch.step_count += 1
+            else:
+                run_program(
+                    self.M,
+                    self.ops,
+                    self.fops,
+                    self.idx,
+                    self.mats,
+                    noise,
+                    block,
+                    arch._time_base,
+                    arch.step_count - arch._step_base,
+                    arch.dt,
+                )
+                arch.step_count += block
+            done += block
+            for recorder in recorders:
+                recorder.after_step()
+
+    def _numpy_phase(self) -> None:
+        for view in self.ext_views:
+            view.fill(0.0)
+        for operator, outputs, ext in self.lateral_views:
+            operator.apply(outputs, ext)
+        for source, chain, target in self.numpy_closures:
+            x = source
+            for apply in chain:
+                x = apply(x)
+            np.add(target, x, out=target)
+
+
+def _uniform_runs(fields, key) -> list[tuple[int, int]]:
+    """Consecutive index ranges of fields that share ``key`` (one op can serve each run)."""
+    runs, start = [], 0
+    for i in range(1, len(fields) + 1):
+        if i == len(fields) or key(fields[i]) != key(fields[start]):
+            runs.append((start, i))
+            start = i
+    return runs
+
+
+def _identity(mapping) -> bool:
+    kept = [m for m in mapping if m is not None]
+    return kept == sorted(kept)
+
+
+def _state(element, sizes) -> np.ndarray:
+    previous = np.asarray(element._activation)
+    return previous if previous.shape == tuple(sizes) else element.initial_activation()

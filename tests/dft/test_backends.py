@@ -1,0 +1,188 @@
+"""The numba backend reproduces the numpy reference (<= 1e-9) on architectures that use every
+element and coupling type, including the parts it hands back to numpy (FFT, 3-D, convolution
+couplings), recorders, parameter changes between runs and host-fed inputs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from intentio.dft import (
+    Architecture,
+    Convolution,
+    ExternalInput,
+    FieldConvolution,
+    Flip,
+    GaussInput,
+    GaussKernel,
+    NeuralField,
+    Projection,
+    Recorder,
+    StaticGain,
+    load_cedar,
+)
+from intentio.dft.demos import demo_architecture, robotics_shaped_architecture
+
+pytest.importorskip("numba")
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "dft"
+
+
+@pytest.fixture(autouse=True)
+def once(backend):
+    if backend != "numpy":
+        pytest.skip("this module compares both backends itself")
+
+
+def mixed_architecture(backend: str, seed: int = 0) -> Architecture:
+    """Fields of every dimensionality and the couplings the interpreter leaves to numpy."""
+    arch = Architecture(dt=2.0, seed=seed, backend=backend)
+    line = arch.add(
+        NeuralField(
+            "line",
+            sizes=(40,),
+            tau=30.0,
+            input_noise_gain=0.4,
+            lateral_kernels=[GaussKernel(6.0, sigmas=(2.0,))],
+        )
+    )
+    big = arch.add(
+        NeuralField(
+            "big",
+            sizes=(500,),
+            tau=30.0,
+            input_noise_gain=0.4,
+            lateral_kernels=[GaussKernel(6.0, sigmas=(2.0,))],
+            global_inhibition=-0.01,
+        )
+    )
+    plane = arch.add(
+        NeuralField(
+            "plane",
+            sizes=(70, 80),
+            tau=40.0,
+            border=("zero", "cyclic"),
+            lateral_kernels=[
+                GaussKernel(5.0, sigmas=(2.0, 3.0)),
+                GaussKernel(-1.0, sigmas=(5.0, 5.0)),
+            ],
+        )
+    )
+    volume = arch.add(
+        NeuralField(
+            "volume",
+            sizes=(20, 18, 12),
+            tau=40.0,
+            lateral_kernels=[GaussKernel(5.0, sigmas=(2.0, 2.0, 1.0))],
+        )
+    )
+    arch.add(NeuralField("kernel", sizes=(9, 9), tau=20.0, input_noise_gain=0.0))
+    camera = arch.add(ExternalInput("camera", sizes=(70, 80)))
+    camera.value = np.random.default_rng(1).uniform(0, 6, (70, 80))
+    arch.add(GaussInput("cue", sizes=(40,), amplitude=6.0, centers=(12,), sigmas=(3,))) >> line
+    (
+        arch.add(GaussInput("k_in", sizes=(9, 9), amplitude=6.0, centers=(4, 4), sigmas=(2, 2)))
+        >> arch["kernel"]
+    )
+    arch.connect(camera, plane, Convolution(GaussKernel(1.0, sigmas=(1.5, 1.5))))
+    arch.connect(
+        plane,
+        line,
+        Projection((0, None), (70,), "max"),
+        Projection((0,), (70,)),
+        Flip((0,)),
+        Projection((None,), (), "sum"),
+        StaticGain(0.01),
+    )
+    arch.connect(plane, plane, FieldConvolution("kernel", mode="same"), StaticGain(0.05))
+    arch.connect(
+        line, volume, Projection((0,), (40,)), Projection((None,), (), "max"), StaticGain(2.0)
+    )
+    arch.connect(volume, big, Projection((None, None, None), (), "mean"), StaticGain(3.0))
+    arch.connect(line, big, Projection((None,), (), "max"), Projection((), (500,)), StaticGain(2.0))
+    arch.connect(line, line, StaticGain(-0.01), read="activation")
+    return arch
+
+
+def run_both(build, steps: int, between=None):
+    archs = [build("numpy"), build("numba")]
+    for arch in archs:
+        arch.run(steps=steps)
+        if between is not None:
+            between(arch)
+            arch.run(steps=steps)
+    return archs
+
+
+def assert_same(reference: Architecture, fast: Architecture, tolerance: float = 1e-9):
+    assert fast.time == reference.time
+    for a, b in zip(reference, fast):
+        if hasattr(a, "activation"):
+            assert np.max(np.abs(a.activation - b.activation)) <= tolerance, a.name
+        np.testing.assert_allclose(
+            np.asarray(a.output), np.asarray(b.output), rtol=0, atol=tolerance, err_msg=a.name
+        )
+
+
+def test_demo_architecture():
+    def build(backend):
+        arch = demo_architecture(5)
+        arch.backend = backend
+        return arch
+
+    assert_same(*run_both(build, 600))
+
+
+def test_robotics_shaped_architecture_with_parameter_changes():
+    def build(backend):
+        arch = robotics_shaped_architecture(2)
+        arch.backend = backend
+        return arch
+
+    def change(arch):
+        arch["task"].strength = 0.0
+        arch["line3"].tau = 20.0
+        arch["camera"].value = np.zeros((50, 50))
+
+    reference, fast = run_both(build, 300, change)
+    assert_same(reference, fast)
+    assert reference["map0.trace"].activation.max() > 0.1  # the trace did learn
+
+
+def test_numpy_parts_fft_3d_and_convolution_couplings():
+    reference, fast = run_both(mixed_architecture, 250)
+    assert_same(reference, fast)
+    assert fast._stepper.per_step  # this architecture needs numpy between interpreter calls
+
+
+@pytest.mark.parametrize("example", sorted(EXAMPLES.glob("*.json")), ids=lambda p: p.stem)
+def test_cedar_examples(example):
+    reference, fast = load_cedar(example, seed=3), load_cedar(example, seed=3)
+    fast.backend = "numba"
+    for arch in (reference, fast):
+        arch.run(steps=400)
+    assert_same(reference, fast)
+
+
+def test_recordings_are_identical():
+    recordings = []
+    for backend in ("numpy", "numba"):
+        arch = demo_architecture(1)
+        arch.backend = backend
+        rec = Recorder(arch, ["selection", "memory"], interval=7.0)
+        arch.run(steps=100)
+        arch.run(steps=50)
+        recordings.append(rec.recording())
+    np.testing.assert_array_equal(recordings[0].times, recordings[1].times)
+    for name in ("selection", "memory"):
+        np.testing.assert_allclose(recordings[0][name], recordings[1][name], rtol=0, atol=1e-9)
+
+
+def test_missing_numba_is_reported(monkeypatch):
+    import intentio.dft.numba_stepper as numba_stepper
+    from intentio.dft import ParameterError
+
+    monkeypatch.setattr(numba_stepper, "numba_available", lambda: False)
+    with pytest.raises(ParameterError, match=r"pip install 'intentio\[fast\]'"):
+        Architecture(backend="numba")
