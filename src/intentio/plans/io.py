@@ -1,0 +1,283 @@
+"""Reading plan files (YAML) with errors that name the file, line, key and valid choices."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import ValidationError
+
+from .models import ActionSpec, ObjectSpec, Plan, RawPlan
+from .vocabulary import ACTIONS, COLOURS, PLACE_ON_OBJECT, RELATIONS, SHAPES
+
+DEFAULT_MAX_ACTIONS = 8
+DEFAULT_MAX_OBJECTS = 12
+
+
+class PlanError(ValueError):
+    """A plan file is invalid. ``str()`` reads ``file:line: key: what is wrong``."""
+
+    def __init__(self, source: str, line: int | None, key: str, message: str) -> None:
+        self.source, self.line, self.key, self.message = source, line, key, message
+        where = f"{source}:{line}" if line else source
+        super().__init__(f"{where}: {key}: {message}")
+
+
+def _choices(values) -> str:
+    return ", ".join(sorted(values))
+
+
+class _Lines:
+    """Line numbers (1-based) of every key path in a YAML document."""
+
+    def __init__(self) -> None:
+        self.lines: dict[tuple, int] = {}
+
+    def __call__(self, *path) -> int | None:
+        while path:
+            if path in self.lines:
+                return self.lines[path]
+            path = path[:-1]
+        return self.lines.get((), None)
+
+
+def _to_python(node: yaml.Node, path: tuple, lines: _Lines, source: str) -> Any:
+    lines.lines.setdefault(path, node.start_mark.line + 1)
+    if isinstance(node, yaml.MappingNode):
+        out: dict = {}
+        for key_node, value_node in node.value:
+            key = str(_scalar(key_node)) if isinstance(key_node, yaml.ScalarNode) else "?"
+            if key in out:
+                raise PlanError(
+                    source,
+                    key_node.start_mark.line + 1,
+                    ".".join((*path, key)),
+                    f"'{key}' is defined twice; names must be unique",
+                )
+            lines.lines[(*path, key)] = key_node.start_mark.line + 1
+            out[key] = _to_python(value_node, (*path, key), lines, source)
+        return out
+    if isinstance(node, yaml.SequenceNode):
+        return [_to_python(v, (*path, str(i)), lines, source) for i, v in enumerate(node.value)]
+    return _scalar(node)
+
+
+def _scalar(node: yaml.Node) -> Any:
+    """A scalar node's value with YAML's usual types (int, float, bool, str)."""
+    return yaml.SafeLoader("").construct_object(node)
+
+
+def parse_plan_text(
+    text: str,
+    source: str = "<plan>",
+    max_actions: int = DEFAULT_MAX_ACTIONS,
+    max_objects: int = DEFAULT_MAX_OBJECTS,
+) -> Plan:
+    """Validate a plan given as YAML text."""
+    try:
+        root = yaml.compose(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        raise PlanError(
+            source,
+            mark.line + 1 if mark else None,
+            "yaml",
+            f"not valid YAML ({getattr(exc, 'problem', exc)})",
+        ) from None
+    if root is None:
+        raise PlanError(
+            source, None, "plan", "the file is empty; a plan needs 'objects' and 'actions'"
+        )
+    lines = _Lines()
+    data = _to_python(root, (), lines, source)
+    try:
+        raw = RawPlan.model_validate(data)
+    except ValidationError as exc:
+        error = exc.errors()[0]
+        loc = tuple(str(p) for p in error["loc"])
+        key = ".".join(loc) or "plan"
+        message = error["msg"]
+        if error["type"] == "extra_forbidden":
+            message = (
+                "unknown key; valid keys are 'objects' and 'actions' at the top, and "
+                "'action', 'target', 'reference', 'after' in an action"
+            )
+        elif error["type"] == "missing":
+            message = f"'{loc[-1]}' is required"
+        raise PlanError(source, lines(*loc), key, message) from None
+    return _resolve(raw, source, lines, max_actions, max_objects)
+
+
+def _resolve(raw: RawPlan, source: str, lines: _Lines, max_actions: int, max_objects: int) -> Plan:
+    objects: dict[str, ObjectSpec] = {}
+    for name, concepts in raw.objects.items():
+        colours = [c for c in concepts if c in COLOURS]
+        shapes = [c for c in concepts if c in SHAPES]
+        for c in concepts:
+            if c not in COLOURS and c not in SHAPES:
+                raise PlanError(
+                    source,
+                    lines("objects", name),
+                    f"objects.{name}",
+                    f"unknown concept '{c}'; colours: {_choices(COLOURS)}; "
+                    f"shapes: {_choices(SHAPES)}",
+                )
+        if not concepts or len(colours) > 1 or len(shapes) > 1:
+            raise PlanError(
+                source,
+                lines("objects", name),
+                f"objects.{name}",
+                "describe an object by one colour, one shape, or one of each",
+            )
+        objects[name] = ObjectSpec(
+            name, colours[0] if colours else None, shapes[0] if shapes else None
+        )
+    actions: dict[str, ActionSpec] = {}
+    for name, a in raw.actions.items():
+        key = f"actions.{name}"
+        if a.action not in ACTIONS:
+            raise PlanError(
+                source,
+                lines("actions", name, "action"),
+                f"{key}.action",
+                f"unknown action concept '{a.action}'; known: {_choices(ACTIONS)}",
+            )
+        if a.target not in objects:
+            raise PlanError(
+                source,
+                lines("actions", name, "target"),
+                f"{key}.target",
+                f"unknown object '{a.target}'; objects: {_choices(objects)}",
+            )
+        reference = None
+        if a.reference is None:
+            if ACTIONS[a.action].needs_reference:
+                raise PlanError(
+                    source,
+                    lines("actions", name),
+                    f"{key}.reference",
+                    f"'{a.action}' needs a reference, e.g. reference: "
+                    f"{{{PLACE_ON_OBJECT}: <object>}}",
+                )
+        elif isinstance(a.reference, str) or len(a.reference) != 1:
+            raise PlanError(
+                source,
+                lines("actions", name, "reference"),
+                f"{key}.reference",
+                "a reference is one relation and one object, e.g. "
+                f"{{left_of: O2}}; relations: {_choices(RELATIONS)}",
+            )
+        else:
+            ((relation, anchor),) = a.reference.items()
+            if relation not in RELATIONS:
+                raise PlanError(
+                    source,
+                    lines("actions", name, "reference", relation),
+                    f"{key}.reference",
+                    f"unknown relation '{relation}'; relations: {_choices(RELATIONS)}",
+                )
+            if anchor not in objects:
+                raise PlanError(
+                    source,
+                    lines("actions", name, "reference", relation),
+                    f"{key}.reference",
+                    f"unknown object '{anchor}'; objects: {_choices(objects)}",
+                )
+            if anchor == a.target:
+                raise PlanError(
+                    source,
+                    lines("actions", name, "reference"),
+                    f"{key}.reference",
+                    "an object cannot be its own reference",
+                )
+            if relation == PLACE_ON_OBJECT:
+                reference = anchor
+            else:
+                reference = f"{relation}:{anchor}"
+                objects.setdefault(
+                    reference, ObjectSpec(reference, relation=relation, anchor=anchor)
+                )
+        for p in a.after:
+            if p not in raw.actions:
+                raise PlanError(
+                    source,
+                    lines("actions", name, "after"),
+                    f"{key}.after",
+                    f"unknown action '{p}'; actions: {_choices(raw.actions)}",
+                )
+            if p == name:
+                raise PlanError(
+                    source,
+                    lines("actions", name, "after"),
+                    f"{key}.after",
+                    "an action cannot come after itself",
+                )
+        if len(set(a.after)) != len(a.after):
+            raise PlanError(
+                source, lines("actions", name, "after"), f"{key}.after", "an action is listed twice"
+            )
+        actions[name] = ActionSpec(name, a.action, a.target, reference, tuple(a.after))
+    _check_cycles(actions, source, lines)
+    if len(actions) > max_actions:
+        raise PlanError(
+            source,
+            lines("actions"),
+            "actions",
+            f"the plan has {len(actions)} actions but the conceptual structure "
+            f"holds {max_actions}; raise it with --max-actions {len(actions)} "
+            f"(Python: ConceptParameters(max_actions={len(actions)}))",
+        )
+    if len(objects) > max_objects:
+        raise PlanError(
+            source,
+            lines("objects"),
+            "objects",
+            f"the plan needs {len(objects)} object indices (objects plus "
+            f"relational locations) but the conceptual structure holds "
+            f"{max_objects}; raise it with --max-objects {len(objects)} "
+            f"(Python: ConceptParameters(max_objects={len(objects)}))",
+        )
+    if not actions:
+        raise PlanError(source, lines("actions"), "actions", "a plan needs at least one action")
+    return Plan(objects, actions, source)
+
+
+def _check_cycles(actions: dict[str, ActionSpec], source: str, lines: _Lines) -> None:
+    state: dict[str, int] = {}  # 1 = on the current path, 2 = finished
+
+    def visit(name: str, path: list[str]) -> None:
+        state[name] = 1
+        for p in actions[name].after:
+            if state.get(p) == 1:
+                cycle = path[path.index(p) :] + [p]
+                raise PlanError(
+                    source,
+                    lines("actions", cycle[0], "after"),
+                    f"actions.{cycle[0]}.after",
+                    "the 'after' relations form a cycle: "
+                    + " -> ".join(reversed(cycle))
+                    + "; a plan must be acyclic",
+                )
+            if state.get(p) is None:
+                visit(p, [*path, p])
+        state[name] = 2
+
+    for name in actions:
+        if name not in state:
+            visit(name, [name])
+
+
+def load_plan(
+    path: str | os.PathLike,
+    max_actions: int = DEFAULT_MAX_ACTIONS,
+    max_objects: int = DEFAULT_MAX_OBJECTS,
+) -> Plan:
+    """Read and validate a plan file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise PlanError(str(path), None, "file", f"cannot read it ({exc.strerror})") from None
+    return parse_plan_text(text, str(path), max_actions, max_objects)

@@ -1,0 +1,46 @@
+"""The concepts a plan may use: colours, shapes, relations and action concepts.
+
+Colours and shapes match the simulated world's palette and object shapes. A relation turns a
+reference object into a location ("left of the green plate"); ``on_top_of`` is the plain
+placement on the object itself, so it needs no location of its own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+COLOURS: tuple[str, ...] = ("red", "orange", "yellow", "green", "cyan", "blue", "purple", "magenta")
+SHAPES: tuple[str, ...] = ("cube", "block", "sphere", "cylinder", "plate", "donut", "banana")
+RELATIONS: tuple[str, ...] = (
+    "on_top_of",
+    "left_of",
+    "right_of",
+    "in_front_of",
+    "behind",
+    "next_to",
+)
+PLACE_ON_OBJECT = "on_top_of"  # the relation whose location is the reference object itself
+
+
+@dataclass(frozen=True)
+class ActionConcept:
+    """An action concept and the roles its phrases must fill."""
+
+    name: str
+    needs_reference: bool = True
+    description: str = ""
+
+
+ACTIONS: dict[str, ActionConcept] = {
+    "transport": ActionConcept("transport", True, "grab the target, place it at the reference"),
+}
+
+
+def object_concepts() -> tuple[str, ...]:
+    """All object/relation concepts, in the order of the conceptual structure's OC rows."""
+    return COLOURS + SHAPES + RELATIONS
+
+
+def action_concepts() -> tuple[str, ...]:
+    """All action concepts, in the order of the AC rows."""
+    return tuple(ACTIONS)

@@ -1,0 +1,151 @@
+"""The conceptual structure holds a plan as attractors and sequences it by its own dynamics.
+
+Perception and motor are played by the neural stand-ins of ``intentio.agent.rehearsal``: the
+searched object index is "found" ~0.36 s after it is selected, and the motor CoS comes ~0.24 s
+after the target and the reference of the active action were both found.
+"""
+
+from __future__ import annotations
+
+import random
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+import pytest
+from plan_generator import random_plan
+
+from intentio.agent import ConceptParameters, build_conceptual_structure
+from intentio.agent.rehearsal import Rehearsal, add_stand_ins, rehearsal_architecture, rehearse
+from intentio.dft import Architecture
+from intentio.plans import load_plan
+
+FIG1 = load_plan(Path(__file__).resolve().parents[2] / "examples" / "fig1" / "plan.yaml")
+PLAN_ARRAYS = ("AC", "AT", "AR", "OC", "DR")
+
+
+def check_performance(plan, r: Rehearsal) -> list[str]:
+    """Every property a performance must have; returns the violations."""
+    problems = []
+    if not r.complete:
+        problems.append("not complete")
+    if not plan.is_linear_extension(r.order):
+        problems.append(f"order {r.order} is not a linear extension")
+    if len(r.order) != len(set(r.order)):
+        problems.append("an action completed twice")
+    if r.max_simultaneous_actions != 1:
+        problems.append(f"{r.max_simultaneous_actions} actions active at once")
+    for a, spec in plan.actions.items():
+        expected = [spec.target, spec.reference]
+        if r.objects[a] != expected:
+            problems.append(
+                f"{a} selected {r.objects[a]}, expected target then reference {expected}"
+            )
+    for location, anchor in r.anchors.items():
+        if plan.objects[location].anchor != anchor:
+            problems.append(f"{location} read at {anchor}")
+    if r.active_at_end:
+        problems.append(f"still active at the end: {r.active_at_end}")
+    return problems
+
+
+def test_without_a_plan_nothing_is_ever_supra_threshold(fast_backend):
+    arch = Architecture(dt=2.0, seed=0, backend=fast_backend)
+    structure = build_conceptual_structure(arch)
+    add_stand_ins(structure)
+    for _ in range(60):
+        arch.run(duration=50.0)
+        for element in arch:
+            if hasattr(element, "activation"):
+                assert element.activation.max() < 0, (element.name, arch.time)
+
+
+def test_a_plan_without_start_stays_sub_threshold(fast_backend):
+    structure = rehearsal_architecture(FIG1, seed=1, backend=fast_backend)
+    structure["start"].strength = 0.0
+    arch = structure.architecture
+    for _ in range(40):
+        arch.run(duration=50.0)
+        for name in PLAN_ARRAYS:
+            assert structure[name].activation.max() < -1.0, (name, arch.time)
+    # the bound nodes carry the plan at the memory level (about -2); unbound ones rest at -5
+    ac = structure["AC"].activation[0]
+    assert np.all(np.abs(ac[:4] + 2.0) < 0.5) and np.all(ac[4:] < -4.5)
+
+
+@pytest.fixture(scope="module")
+def fig1_runs(fast_backend):
+    return [rehearse(FIG1, seed, backend=fast_backend) for seed in range(50)]
+
+
+def test_fig1_orders_are_the_plans_and_both_branches_go_first(fig1_runs):
+    orders = Counter(tuple(r.order) for r in fig1_runs)
+    assert set(orders) <= {("A1", "A2", "A3", "A4"), ("A3", "A4", "A1", "A2")}, orders
+    assert min(orders.values()) >= 10 and len(orders) == 2  # each branch first in >= 20 %
+    for r in fig1_runs:
+        assert r.order.index("A2") == r.order.index("A1") + 1  # A2 immediately follows A1
+        assert r.order.index("A4") == r.order.index("A3") + 1
+
+
+def test_fig1_every_performance_is_valid(fig1_runs):
+    for r in fig1_runs:
+        assert check_performance(FIG1, r) == [], r.seed
+        assert r.anchors == {"left_of:O2": "O2", "right_of:O2": "O2"}  # O2 keeps its index
+
+
+def test_random_plans_zero_violations(fast_backend):
+    rng = random.Random(2024)
+    violations = []
+    for i in range(20):
+        plan = random_plan(rng, ("branches", "chain", "diamond", "dag")[i % 4])
+        for seed in range(10):
+            r = rehearse(plan, seed, backend=fast_backend)
+            violations += [f"{plan.source} seed {seed}: {p}" for p in check_performance(plan, r)]
+    assert violations == []
+
+
+def test_joins_wait_for_every_predecessor(fast_backend):
+    rng = random.Random(7)
+    plan = random_plan(rng, "diamond")
+    for seed in range(5):
+        r = rehearse(plan, seed, backend=fast_backend)
+        assert r.complete and r.order.index("D") > max(r.order.index("B"), r.order.index("C"))
+
+
+def test_active_action_binds_its_phrase_and_production_carries_its_concepts(fast_backend):
+    structure = rehearsal_architecture(FIG1, seed=3, backend=fast_backend)
+    arch, checked, since = structure.architecture, 0, {}
+    while arch.time < 8000 and not structure.is_complete():
+        arch.run(duration=20.0)
+        active = structure.active_actions()
+        assert len(active) <= 1
+        if not active:
+            continue
+        a = active[0]
+        if arch.time - since.setdefault(a, arch.time) < 100.0:
+            continue  # the first 0.1 s: production nodes (tau 20 ms) are still rising
+        spec, i = FIG1.actions[a], structure.action_index[a]
+        at, ar = structure["AT"].activation, structure["AR"].activation
+        target, reference = (
+            structure.object_index[spec.target],
+            structure.object_index[spec.reference],
+        )
+        if structure["AC"].activation[0, i] < 0.5 or structure["DONE"].activation[i + 1] > 0:
+            continue  # igniting or being released: a transition
+        assert at[i, target] > 0 and ar[i, reference] > 0
+        assert (at > 0).sum() == 1 and (ar > 0).sum() == 1
+        actions, concepts = structure.produced_concepts()
+        assert actions == ["transport"]
+        selected = structure.selected_objects()
+        if len(selected) == 1 and structure["production.object"].activation.max() > 0.5:
+            expected = set(FIG1.objects[selected[0]].concepts)
+            assert set(concepts) == expected, (arch.time, selected, concepts)
+            checked += 1
+    assert structure.is_complete() and checked > 50
+
+
+def test_capacity_is_a_parameter():
+    params = ConceptParameters(max_actions=2, max_objects=8)
+    structure = build_conceptual_structure(Architecture(dt=2.0), params)
+    with pytest.raises(ValueError, match="holds 2 and 8"):
+        structure.load_plan(FIG1)
