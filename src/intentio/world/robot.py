@@ -1,0 +1,128 @@
+"""The arm: damped-least-squares IK for a gripper pointing down, and a servo-like controller
+that moves the end-effector set-point under a speed limit, approaching targets from above."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from .assets import ARM_JOINTS, HOME
+
+
+@dataclass
+class ArmLimits:
+    """Speed limits and the approach height."""
+
+    speed: float = 0.30  # m/s of the end-effector set-point
+    yaw_speed: float = math.radians(180.0)  # rad/s
+    safe_height: float = 0.16  # above the table: travel height between distant targets
+    close_enough: float = 0.008  # horizontal distance (m) at which the descent starts
+
+
+def target_rotation(yaw: float) -> np.ndarray:
+    """Gripper frame pointing down (approach = -z), fingers closing along (cos, sin, 0)."""
+    x = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    z = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+class ArmIK:
+    """Damped least squares on position and orientation of the 'ee' site, with a pull to the
+    home posture in the null space."""
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.site = model.site("ee").id
+        self.qadr = np.array([model.joint(j).qposadr[0] for j in ARM_JOINTS])
+        self.dofs = np.array([model.joint(j).dofadr[0] for j in ARM_JOINTS])
+        self.lower = np.array([model.joint(j).range[0] for j in ARM_JOINTS])
+        self.upper = np.array([model.joint(j).range[1] for j in ARM_JOINTS])
+        self.home = np.array(HOME)
+        self.jacp = np.zeros((3, model.nv))
+        self.jacr = np.zeros((3, model.nv))
+
+    def solve(
+        self,
+        q: np.ndarray,
+        position: np.ndarray,
+        yaw: float,
+        iterations: int = 12,
+        damping: float = 0.02,
+    ) -> np.ndarray:
+        """Joint angles near ``q`` that put the gripper at ``position`` pointing down."""
+        d, m = self.data, self.model
+        q = np.array(q, dtype=float)
+        rotation = target_rotation(yaw)
+        for _ in range(iterations):
+            d.qpos[self.qadr] = q
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            current = d.site_xmat[self.site].reshape(3, 3)
+            error_p = position - d.site_xpos[self.site]
+            error_r = 0.5 * sum(np.cross(current[:, i], rotation[:, i]) for i in range(3))
+            error = np.concatenate([error_p, 0.5 * error_r])
+            if np.linalg.norm(error_p) < 1e-4 and np.linalg.norm(error_r) < 1e-3:
+                break
+            mujoco.mj_jacSite(m, d, self.jacp, self.jacr, self.site)
+            jac = np.vstack([self.jacp[:, self.dofs], 0.5 * self.jacr[:, self.dofs]])
+            inverse = jac.T @ np.linalg.inv(jac @ jac.T + damping**2 * np.eye(6))
+            step = inverse @ error
+            null = (np.eye(6) - inverse @ jac) @ (0.05 * (self.home - q))
+            q = np.clip(q + step + null, self.lower, self.upper)
+        return q
+
+    def position_error(self, q: np.ndarray, position: np.ndarray) -> float:
+        """How far the solution's gripper is from ``position`` (m)."""
+        self.data.qpos[self.qadr] = q
+        mujoco.mj_kinematics(self.model, self.data)
+        return float(np.linalg.norm(self.data.site_xpos[self.site] - position))
+
+
+class ArmController:
+    """Moves a set-point towards the commanded target (up, across, down) and servos to it."""
+
+    def __init__(self, model: mujoco.MjModel, limits: ArmLimits | None = None) -> None:
+        self.ik = ArmIK(model)
+        self.limits = limits or ArmLimits()
+        self.joint_targets = np.array(HOME)
+        d = self.ik.data
+        d.qpos[self.ik.qadr] = self.joint_targets
+        mujoco.mj_kinematics(model, d)
+        self.setpoint = d.site_xpos[self.ik.site].copy()
+        self.yaw = 0.0
+        self.target = None
+        self.target_yaw = 0.0
+
+    def command(self, target, yaw: float | None = None) -> None:
+        """A new end-effector target (m, world frame) and gripper yaw (rad)."""
+        self.target = None if target is None else np.asarray(target, dtype=float)
+        if yaw is not None:
+            self.target_yaw = float(yaw)
+
+    def update(self, period: float) -> np.ndarray:
+        """Advance the set-point by one control period (s); return joint targets."""
+        lim = self.limits
+        if self.target is not None:
+            goal = self._next_waypoint()
+            delta = goal - self.setpoint
+            distance = float(np.linalg.norm(delta))
+            step = lim.speed * period
+            self.setpoint = goal if distance <= step else self.setpoint + delta * step / distance
+        dyaw = (self.target_yaw - self.yaw + math.pi) % (2 * math.pi) - math.pi
+        self.yaw += float(np.clip(dyaw, -lim.yaw_speed * period, lim.yaw_speed * period))
+        self.joint_targets = self.ik.solve(self.joint_targets, self.setpoint, self.yaw)
+        return self.joint_targets
+
+    def _next_waypoint(self) -> np.ndarray:
+        lim, s, g = self.limits, self.setpoint, self.target
+        horizontal = float(np.linalg.norm(g[:2] - s[:2]))
+        if horizontal <= lim.close_enough:
+            return g
+        travel = max(lim.safe_height, g[2])
+        if s[2] < travel - 1e-4:  # lift first
+            return np.array([s[0], s[1], travel])
+        return np.array([g[0], g[1], travel])
