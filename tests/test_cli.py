@@ -80,3 +80,23 @@ def test_dft_run_reports_bad_files_without_a_traceback(tmp_path):
         ],
     )
     assert result.exit_code == 1 and "did you mean 'field'" in result.output
+
+
+FIG1_SCENE = EXAMPLES.parent / "fig1" / "scene.yaml"
+
+
+def test_world_show_writes_the_three_views(tmp_path):
+    out = tmp_path / "scene.png"
+    result = runner.invoke(app, ["world", "show", str(FIG1_SCENE), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert out.stat().st_size > 20_000
+
+
+def test_world_demo_places_objects_and_reports_bad_scenes(tmp_path):
+    result = runner.invoke(app, ["world", "demo", str(FIG1_SCENE)])
+    assert result.exit_code == 0, result.output
+    assert "2/2 pick-and-place operations succeeded" in result.output
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("objects:\n  - {shape: cube, color: teal, position: [0, 0]}\n")
+    result = runner.invoke(app, ["world", "demo", str(bad)])
+    assert result.exit_code == 1 and "unknown colour 'teal'" in result.output

@@ -14,6 +14,8 @@ app = typer.Typer(
 )
 dft_app = typer.Typer(help="The neural field engine.", no_args_is_help=True)
 app.add_typer(dft_app, name="dft")
+world_app = typer.Typer(help="The simulated table-top world.", no_args_is_help=True)
+app.add_typer(world_app, name="world")
 plan_app = typer.Typer(help="Action plans: check them, rehearse them.", no_args_is_help=True)
 app.add_typer(plan_app, name="plan")
 console = Console()
@@ -199,6 +201,58 @@ def plan_rehearse(
         )
     complete = sum(r.complete for r in results)
     console.print(f"{complete}/{len(results)} complete")
+
+
+def _load_world(scene: Path, seed: int = 0):
+    from intentio.world import SceneError, World
+
+    try:
+        return World.from_scene(scene, seed=seed)
+    except SceneError as exc:
+        _fail(str(exc))
+
+
+@world_app.command("show")
+def world_show(
+    scene: Path = typer.Argument(..., help="A scene (.yaml)."),
+    out: Path = typer.Option(Path("scene.png"), help="PNG to write."),
+) -> None:
+    """Camera view, depth image and an overview of a scene, side by side."""
+    from intentio.viz.world import plot_world_views
+
+    world = _load_world(scene)
+    world.step(400)
+    path = plot_world_views(world.observe(), world.render_overview(), out)
+    console.print(f"wrote {path}")
+
+
+@world_app.command("demo")
+def world_demo(
+    scene: Path = typer.Argument(..., help="A scene (.yaml)."),
+    seed: int = typer.Option(0, help="Seed."),
+) -> None:
+    """Scripted pick-and-place from ground truth: the first objects of the scene are put on
+    its plates, one per plate (a check of the world, not of the agent)."""
+    from intentio.world.demo import pick_and_place
+
+    world = _load_world(scene, seed)
+    truth = world.ground_truth()
+    plates = [s for s in truth if s.shape == "plate"]
+    if not plates:
+        _fail(f"{scene}: the demo needs a plate to put objects on")
+    movable = [s for s in truth if s.shape != "plate"][: len(plates)]
+    done = 0
+    for state, plate in zip(movable, plates):
+        result = pick_and_place(world, state.name, plate.name)
+        done += result.placed
+        verdict = "placed" if result.placed else ("dropped" if result.grasped else "missed")
+        console.print(
+            f"{state.name} -> {plate.name}: {verdict} ({result.offset * 100:.1f} cm "
+            f"from its centre, {result.time_ms / 1000:.1f} s)"
+        )
+    console.print(f"{done}/{len(movable)} pick-and-place operations succeeded")
+    if done < len(movable):
+        raise typer.Exit(code=1)
 
 
 def _load(file: Path, **kwargs):

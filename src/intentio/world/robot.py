@@ -50,29 +50,31 @@ class ArmIK:
         q: np.ndarray,
         position: np.ndarray,
         yaw: float,
-        iterations: int = 12,
+        iterations: int = 8,
         damping: float = 0.02,
     ) -> np.ndarray:
         """Joint angles near ``q`` that put the gripper at ``position`` pointing down."""
         d, m = self.data, self.model
         q = np.array(q, dtype=float)
         rotation = target_rotation(yaw)
-        for _ in range(iterations):
+        for iteration in range(iterations):
             d.qpos[self.qadr] = q
             mujoco.mj_kinematics(m, d)
             mujoco.mj_comPos(m, d)
             current = d.site_xmat[self.site].reshape(3, 3)
             error_p = position - d.site_xpos[self.site]
-            error_r = 0.5 * sum(np.cross(current[:, i], rotation[:, i]) for i in range(3))
-            error = np.concatenate([error_p, 0.5 * error_r])
-            if np.linalg.norm(error_p) < 1e-4 and np.linalg.norm(error_r) < 1e-3:
+            error_r = 0.5 * np.cross(current.T, rotation.T).sum(axis=0)
+            if error_p @ error_p < 4e-8 and error_r @ error_r < 4e-6 and iteration:
                 break
             mujoco.mj_jacSite(m, d, self.jacp, self.jacr, self.site)
             jac = np.vstack([self.jacp[:, self.dofs], 0.5 * self.jacr[:, self.dofs]])
-            inverse = jac.T @ np.linalg.inv(jac @ jac.T + damping**2 * np.eye(6))
-            step = inverse @ error
-            null = (np.eye(6) - inverse @ jac) @ (0.05 * (self.home - q))
-            q = np.clip(q + step + null, self.lower, self.upper)
+            error = np.concatenate([error_p, 0.5 * error_r])
+            gram = jac @ jac.T + damping**2 * np.eye(6)
+            step = jac.T @ np.linalg.solve(gram, error)
+            if iteration == 0:  # drift towards the home posture once per solve, in null space
+                pull = 0.05 * (self.home - q)
+                step += pull - jac.T @ np.linalg.solve(gram, jac @ pull)
+            q = np.clip(q + step, self.lower, self.upper)
         return q
 
     def position_error(self, q: np.ndarray, position: np.ndarray) -> float:

@@ -12,6 +12,7 @@ import numpy as np
 
 from .assets import ARM_JOINTS, CAMERA_FOVY, CAMERA_MAST, FINGER_TRAVEL, HOME, build_mjcf
 from .camera import CameraPose, Intrinsics, pan_tilt_towards
+from .rendering import RGBDCamera
 from .robot import ArmController, ArmLimits
 from .scene import Scene, load_scene
 
@@ -89,6 +90,7 @@ class World:
         self.camera_target = self.camera_setpoint.copy()
         self.gripper = "open"
         self._renderers: dict[str, mujoco.Renderer] = {}
+        self._eye: RGBDCamera | None = None
         self._since_control = CONTROL_PERIOD_MS  # control runs on the first step
 
     @classmethod
@@ -207,9 +209,17 @@ class World:
 
     def observe(self) -> Observation:
         """The robot's senses: colour and depth images, camera angles, end effector."""
+        if self._eye is None:
+            try:
+                self._eye = RGBDCamera(self.model, "eye", self.width, self.height)
+            except Exception as exc:  # noqa: BLE001 - any GL failure gets the same advice
+                from .gl import HELP
+
+                raise RuntimeError(f"cannot create a renderer ({exc}). {HELP}") from exc
+        rgb, depth = self._eye.render(self.data)
         return Observation(
-            rgb=self.render("rgb"),
-            depth=self.render("depth"),
+            rgb=rgb,
+            depth=depth,
             pan=float(self.data.qpos[self._cam_q[0]]),
             tilt=float(self.data.qpos[self._cam_q[1]]),
             camera_pose=self.camera_pose(),
@@ -258,3 +268,6 @@ class World:
         for r in self._renderers.values():
             r.close()
         self._renderers.clear()
+        if self._eye is not None:
+            self._eye.close()
+            self._eye = None

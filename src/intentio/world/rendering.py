@@ -1,0 +1,52 @@
+"""One render pass per observation: colour and metric depth from the same frame.
+
+``mujoco.Renderer`` renders colour and depth in two passes; reading both buffers after a
+single ``mjr_render`` halves the cost (the model disables multisampling, which would corrupt
+the depth buffer).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+
+class RGBDCamera:
+    """Renders a model camera to an RGB image and a depth image (metres along the axis)."""
+
+    def __init__(self, model: mujoco.MjModel, camera: str, width: int, height: int) -> None:
+        self.model = model
+        self.width, self.height = width, height
+        self.gl = mujoco.GLContext(width, height)
+        self.gl.make_current()
+        self.scene = mujoco.MjvScene(model, maxgeom=2000)
+        self.context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self.context)
+        self.viewport = mujoco.MjrRect(0, 0, width, height)
+        self.option = mujoco.MjvOption()
+        self.camera = mujoco.MjvCamera()
+        self.camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self.camera.fixedcamid = model.camera(camera).id
+        self._rgb = np.empty((height, width, 3), dtype=np.uint8)
+        self._depth = np.empty((height, width), dtype=np.float32)
+        extent = model.stat.extent
+        self.near = model.vis.map.znear * extent
+        self.far = model.vis.map.zfar * extent
+
+    def render(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """(rgb uint8 H x W x 3, depth float32 H x W) of the current state."""
+        self.gl.make_current()
+        mujoco.mjv_updateScene(
+            self.model, data, self.option, None, self.camera, mujoco.mjtCatBit.mjCAT_ALL, self.scene
+        )
+        mujoco.mjr_render(self.viewport, self.scene, self.context)
+        mujoco.mjr_readPixels(self._rgb, self._depth, self.viewport, self.context)
+        rgb = np.flipud(self._rgb).copy()
+        buffer = np.flipud(self._depth)
+        depth = (self.near / (1.0 - buffer * (1.0 - self.near / self.far))).astype(np.float32)
+        return rgb, depth
+
+    def close(self) -> None:
+        """Release the GL resources."""
+        self.context.free()
+        self.gl.free()
