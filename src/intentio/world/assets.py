@@ -36,14 +36,15 @@ def object_geoms(obj: SceneObject, rgba: str) -> tuple[list[str], float]:
     """Geoms (in the object's frame) and the height of its centre above the table."""
     e = obj.extent
     density = 1500.0 if obj.shape == "plate" else DENSITY
-    common = f'rgba="{rgba}" friction="1.0 0.02 0.0005" condim="4" density="{density}"'
+    # condim 3 against the table (cheaper); pads have condim 4, which wins in a grasp
+    common = f'rgba="{rgba}" friction="1.0 0.02 0.0005" condim="3" density="{density}"'
     if obj.shape == "cube":
         return [f'<geom type="box" size="{e / 2} {e / 2} {e / 2}" {common}/>'], e / 2
     if obj.shape == "block":
         return [f'<geom type="box" size="{e / 2} {e / 4} {e / 4}" {common}/>'], e / 4
     if obj.shape == "sphere":  # rolling friction (condim 6) so it stays where it is put
         rolling = common.replace(
-            'friction="1.0 0.02 0.0005" condim="4"', 'friction="1.0 0.02 0.002" condim="6"'
+            'friction="1.0 0.02 0.0005" condim="3"', 'friction="1.0 0.02 0.002" condim="6"'
         )
         return [f'<geom type="sphere" size="{e / 2}" {rolling}/>'], e / 2
     if obj.shape == "cylinder":
