@@ -55,7 +55,7 @@ def object_geoms(obj: SceneObject, rgba: str) -> tuple[list[str], float]:
         tube = e / 8
         ring = e / 2 - tube
         geoms = []
-        n = 10
+        n = 8
         for k in range(n):
             a0, a1 = 2 * math.pi * k / n, 2 * math.pi * (k + 1) / n
             p0 = (ring * math.cos(a0), ring * math.sin(a0))
