@@ -186,3 +186,13 @@ def test_missing_numba_is_reported(monkeypatch):
     monkeypatch.setattr(numba_stepper, "numba_available", lambda: False)
     with pytest.raises(ParameterError, match=r"pip install 'intentio\[fast\]'"):
         Architecture(backend="numba")
+
+
+def test_switching_backend_between_runs_keeps_the_state():
+    switched = demo_architecture(2)
+    switched.run(steps=150)
+    switched.backend = "numba"
+    switched.run(steps=150)
+    reference = demo_architecture(2)
+    reference.run(steps=300)
+    assert_same(reference, switched)

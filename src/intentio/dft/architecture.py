@@ -75,24 +75,10 @@ class Architecture:
     ) -> None:
         if not dt > 0:
             raise ParameterError(f"Architecture: dt must be > 0 ms, got {dt}")
-        backend = DEFAULT_BACKEND if backend is None else backend
-        if backend not in BACKENDS:
-            raise ParameterError(
-                f"Architecture: backend must be one of {BACKENDS}, got {backend!r}"
-            )
-        if backend == "numba":
-            from .numba_stepper import numba_available
-
-            if not numba_available():
-                raise ParameterError(
-                    "Architecture(backend='numba') needs numba: pip install 'intentio[fast]'"
-                )
-            if np.dtype(dtype) != np.float64:
-                raise ParameterError("the numba backend runs float64 only; use dtype=float64")
+        self.dtype = np.dtype(dtype)
+        self.backend = DEFAULT_BACKEND if backend is None else backend
         self._dt = float(dt)
         self.seed = seed
-        self.dtype = np.dtype(dtype)
-        self.backend = backend
         self.blas_threads = blas_threads
         self._elements: dict[str, Element] = {}
         self.metadata: dict[str, object] = {}  # free-form facts, e.g. where a file came from
@@ -218,6 +204,27 @@ class Architecture:
     def connections(self) -> tuple[Connection, ...]:
         """All connections in the order they were made."""
         return tuple(self._connections)
+
+    @property
+    def backend(self) -> str:
+        """'numpy' (the reference) or 'numba'; may be switched between runs."""
+        return self._backend
+
+    @backend.setter
+    def backend(self, value: str) -> None:
+        if value not in BACKENDS:
+            raise ParameterError(f"Architecture: backend must be one of {BACKENDS}, got {value!r}")
+        if value == "numba":
+            from .numba_stepper import numba_available
+
+            if not numba_available():
+                raise ParameterError(
+                    "Architecture(backend='numba') needs numba: pip install 'intentio[fast]'"
+                )
+            if self.dtype != np.float64:
+                raise ParameterError("the numba backend runs float64 only; use dtype=float64")
+        self._backend = value
+        self._structure_changed = True
 
     @property
     def dt(self) -> float:

@@ -536,8 +536,6 @@ class NumbaStepper:
     # -- running ---------------------------------------------------------------------------
     def run(self, steps: int) -> None:
         """Advance the architecture by ``steps`` Euler steps."""
-        from .numba_kernels import run_program
-
         arch = self.architecture
         recorders = arch._recorders
         for recorder in recorders:
@@ -553,36 +551,30 @@ class NumbaStepper:
             if self.per_step:
                 for i in range(block):
                     self._numpy_phase()
-                    run_program(
-                        self.M,
-                        self.ops,
-                        self.fops,
-                        self.idx,
-                        self.mats,
-                        noise[i : i + 1],
-                        1,
-                        arch._time_base,
-                        arch.step_count - arch._step_base,
-                        arch.dt,
-                    )
-                    arch.step_count += 1
+                    self._interpret(noise[i : i + 1], 1)
             else:
-                run_program(
-                    self.M,
-                    self.ops,
-                    self.fops,
-                    self.idx,
-                    self.mats,
-                    noise,
-                    block,
-                    arch._time_base,
-                    arch.step_count - arch._step_base,
-                    arch.dt,
-                )
-                arch.step_count += block
+                self._interpret(noise, block)
             done += block
             for recorder in recorders:
                 recorder.after_step()
+
+    def _interpret(self, noise: np.ndarray, steps: int) -> None:
+        from .numba_kernels import run_program
+
+        arch = self.architecture
+        run_program(
+            self.M,
+            self.ops,
+            self.fops,
+            self.idx,
+            self.mats,
+            noise,
+            steps,
+            arch._time_base,
+            arch.step_count - arch._step_base,
+            arch.dt,
+        )
+        arch.step_count += steps
 
     def _numpy_phase(self) -> None:
         for view in self.ext_views:

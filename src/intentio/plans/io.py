@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
 
-import yaml
 from pydantic import ValidationError
 
+from ..yamlfile import YamlError, parse_yaml
 from .models import ActionSpec, ObjectSpec, Plan, RawPlan
 from .vocabulary import ACTIONS, COLOURS, PLACE_ON_OBJECT, RELATIONS, SHAPES
 
@@ -29,46 +28,6 @@ def _choices(values) -> str:
     return ", ".join(sorted(values))
 
 
-class _Lines:
-    """Line numbers (1-based) of every key path in a YAML document."""
-
-    def __init__(self) -> None:
-        self.lines: dict[tuple, int] = {}
-
-    def __call__(self, *path) -> int | None:
-        while path:
-            if path in self.lines:
-                return self.lines[path]
-            path = path[:-1]
-        return self.lines.get((), None)
-
-
-def _to_python(node: yaml.Node, path: tuple, lines: _Lines, source: str) -> Any:
-    lines.lines.setdefault(path, node.start_mark.line + 1)
-    if isinstance(node, yaml.MappingNode):
-        out: dict = {}
-        for key_node, value_node in node.value:
-            key = str(_scalar(key_node)) if isinstance(key_node, yaml.ScalarNode) else "?"
-            if key in out:
-                raise PlanError(
-                    source,
-                    key_node.start_mark.line + 1,
-                    ".".join((*path, key)),
-                    f"'{key}' is defined twice; names must be unique",
-                )
-            lines.lines[(*path, key)] = key_node.start_mark.line + 1
-            out[key] = _to_python(value_node, (*path, key), lines, source)
-        return out
-    if isinstance(node, yaml.SequenceNode):
-        return [_to_python(v, (*path, str(i)), lines, source) for i, v in enumerate(node.value)]
-    return _scalar(node)
-
-
-def _scalar(node: yaml.Node) -> Any:
-    """A scalar node's value with YAML's usual types (int, float, bool, str)."""
-    return yaml.SafeLoader("").construct_object(node)
-
-
 def parse_plan_text(
     text: str,
     source: str = "<plan>",
@@ -77,21 +36,13 @@ def parse_plan_text(
 ) -> Plan:
     """Validate a plan given as YAML text."""
     try:
-        root = yaml.compose(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise PlanError(
-            source,
-            mark.line + 1 if mark else None,
-            "yaml",
-            f"not valid YAML ({getattr(exc, 'problem', exc)})",
-        ) from None
-    if root is None:
+        data, lines = parse_yaml(text)
+    except YamlError as exc:
+        raise PlanError(source, exc.line, exc.key, exc.message) from None
+    if data is None:
         raise PlanError(
             source, None, "plan", "the file is empty; a plan needs 'objects' and 'actions'"
         )
-    lines = _Lines()
-    data = _to_python(root, (), lines, source)
     try:
         raw = RawPlan.model_validate(data)
     except ValidationError as exc:
@@ -110,7 +61,7 @@ def parse_plan_text(
     return _resolve(raw, source, lines, max_actions, max_objects)
 
 
-def _resolve(raw: RawPlan, source: str, lines: _Lines, max_actions: int, max_objects: int) -> Plan:
+def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: int) -> Plan:
     objects: dict[str, ObjectSpec] = {}
     for name, concepts in raw.objects.items():
         colours = [c for c in concepts if c in COLOURS]
@@ -244,7 +195,7 @@ def _resolve(raw: RawPlan, source: str, lines: _Lines, max_actions: int, max_obj
     return Plan(objects, actions, source)
 
 
-def _check_cycles(actions: dict[str, ActionSpec], source: str, lines: _Lines) -> None:
+def _check_cycles(actions: dict[str, ActionSpec], source: str, lines) -> None:
     state: dict[str, int] = {}  # 1 = on the current path, 2 = finished
 
     def visit(name: str, path: list[str]) -> None:

@@ -6,9 +6,9 @@ import math
 import os
 from pathlib import Path
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from ..yamlfile import YamlError, parse_yaml
 from .palette import COLOURS, DEFAULT_SIZES, SHAPES
 
 ARM_BASE = (-0.42, 0.0)  # where the arm stands, in table coordinates (m)
@@ -82,52 +82,20 @@ class Scene(BaseModel):
         return out
 
 
-def _lines(text: str) -> dict[tuple, int]:
-    lines: dict[tuple, int] = {}
-
-    def walk(node, path):
-        lines.setdefault(path, node.start_mark.line + 1)
-        if isinstance(node, yaml.MappingNode):
-            for k, v in node.value:
-                lines[(*path, str(k.value))] = k.start_mark.line + 1
-                walk(v, (*path, str(k.value)))
-        elif isinstance(node, yaml.SequenceNode):
-            for i, v in enumerate(node.value):
-                walk(v, (*path, i))
-
-    root = yaml.compose(text)
-    if root is not None:
-        walk(root, ())
-    return lines
-
-
-def _line(lines: dict[tuple, int], path: tuple) -> int | None:
-    while path:
-        if path in lines:
-            return lines[path]
-        path = path[:-1]
-    return None
-
-
 def parse_scene_text(text: str, source: str = "<scene>") -> Scene:
     """Validate a scene given as YAML text."""
     try:
-        data = yaml.safe_load(text) or {}
-        lines = _lines(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise SceneError(
-            source, mark.line + 1 if mark else None, "yaml", "not valid YAML"
-        ) from None
+        data, line = parse_yaml(text)
+    except YamlError as exc:
+        raise SceneError(source, exc.line, exc.key, exc.message) from None
+    data = data or {}
     try:
         scene = Scene.model_validate({**data, "source": source})
     except ValidationError as exc:
         e = exc.errors()[0]
         loc = tuple(e["loc"])
-        raise SceneError(
-            source, _line(lines, loc), ".".join(str(p) for p in loc), e["msg"]
-        ) from None
-    check_scene(scene, lambda *path: _line(lines, path))
+        raise SceneError(source, line(*loc), ".".join(str(p) for p in loc), e["msg"]) from None
+    check_scene(scene, line)
     return scene
 
 

@@ -50,7 +50,11 @@ class ObjectState:
 
 
 class World:
-    """The table, the arm with its gripper, the pan/tilt RGB-D camera and the objects."""
+    """The table, the arm with its gripper, the pan/tilt RGB-D camera and the objects.
+
+    Physics and rendering use no random numbers: the same scene and commands give
+    bit-identical observations. ``seed`` is kept with the world for the records of a run.
+    """
 
     def __init__(
         self,
