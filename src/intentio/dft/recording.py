@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -12,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..atomic import atomic_path
 from .errors import ParameterError
 
 if TYPE_CHECKING:
@@ -127,29 +127,21 @@ def save_recording(recording: Recording, path: str | os.PathLike) -> Path:
     import h5py
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        with h5py.File(tmp, "w") as f:
-            f.attrs["format"] = FORMAT
-            f.attrs["quantity"] = recording.quantity
-            f.attrs["seed"] = -1 if recording.seed is None else int(recording.seed)
-            f.attrs["dt"] = recording.dt
-            f.attrs["names"] = _json(recording.names)
-            f.create_dataset("time", data=recording.times)
-            group = f.create_group("elements")
-            for i, name in enumerate(recording.names):
-                ds = group.create_dataset(
-                    f"{i:04d}", data=recording.data[name], compression="gzip", compression_opts=1
-                )
-                ds.attrs["name"] = name
-                ds.attrs["shape"] = list(recording.data[name].shape[1:])
-                ds.attrs["parameters"] = _json(recording.parameters.get(name, {}))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+        f.attrs["format"] = FORMAT
+        f.attrs["quantity"] = recording.quantity
+        f.attrs["seed"] = -1 if recording.seed is None else int(recording.seed)
+        f.attrs["dt"] = recording.dt
+        f.attrs["names"] = _json(recording.names)
+        f.create_dataset("time", data=recording.times)
+        group = f.create_group("elements")
+        for i, name in enumerate(recording.names):
+            ds = group.create_dataset(
+                f"{i:04d}", data=recording.data[name], compression="gzip", compression_opts=1
+            )
+            ds.attrs["name"] = name
+            ds.attrs["shape"] = list(recording.data[name].shape[1:])
+            ds.attrs["parameters"] = _json(recording.parameters.get(name, {}))
     return path
 
 

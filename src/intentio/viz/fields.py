@@ -4,7 +4,6 @@ max-projections for 3-D. All figures are written atomically."""
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -13,24 +12,18 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from intentio.atomic import atomic_path  # noqa: E402
 from intentio.dft import Recording  # noqa: E402
 
 
 def save_figure(figure, path: str | os.PathLike, dpi: int = 110) -> Path:
     """Save a matplotlib figure to ``path`` via a temporary file and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
     try:
-        figure.savefig(tmp, dpi=dpi, bbox_inches="tight")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        with atomic_path(path) as tmp:
+            figure.savefig(tmp, dpi=dpi, bbox_inches="tight", format=Path(path).suffix[1:] or "png")
     finally:
         plt.close(figure)
-    return path
+    return Path(path)
 
 
 def _panel(ax_time, ax_final, name: str, times: np.ndarray, data: np.ndarray) -> None:
