@@ -163,6 +163,9 @@ def plan_rehearse(
     seeds: int = typer.Option(10, help="Seeds 0..N-1 to run."),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     backend: str = typer.Option("auto", help="numpy, numba or auto."),
+    time_limit: float = typer.Option(
+        0.0, help="Simulated ms before a run counts as incomplete (0: 3 s + 4 s per action)."
+    ),
     max_actions: int = MAX_ACTIONS,
     max_objects: int = MAX_OBJECTS,
 ) -> None:
@@ -178,7 +181,10 @@ def plan_rehearse(
     if backend == "auto":
         backend = "numba" if numba_available() else "numpy"
     parameters = ConceptParameters(max_actions=max_actions, max_objects=max_objects)
-    results = [rehearse(plan, seed, parameters, backend=backend) for seed in range(seeds)]
+    results = [
+        rehearse(plan, seed, parameters, backend=backend, time_limit_ms=time_limit or None)
+        for seed in range(seeds)
+    ]
     if as_json:
         print(json.dumps([r.as_json() for r in results], indent=1))
         return

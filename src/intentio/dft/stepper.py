@@ -229,6 +229,8 @@ class TraceUpdate:
         self.gated = False
         self.on = np.empty(trace.sizes, dtype=dtype)
         self.scratch = np.empty(trace.sizes, dtype=dtype)
+        self.change = np.empty(trace.sizes, dtype=dtype)
+        self.fading = np.empty(trace.sizes, dtype=dtype)
         self.build = dt / trace.tau_build
         self.decay = dt / trace.tau_decay
         self.sigmoid = AbsSigmoid(beta=trace.beta, threshold=trace.threshold)
@@ -236,9 +238,15 @@ class TraceUpdate:
 
     def update(self) -> None:
         """``P += dt/tau_build (I - P) s(I) - dt/tau_decay P (1 - s(I))``."""
-        p, on = self.p, self.on
+        p, on, change, fading = self.p, self.on, self.change, self.fading
         self.sigmoid.apply(self.inp, out=on, scratch=self.scratch)
-        change = (self.inp - p) * on * self.build - p * (1.0 - on) * self.decay
+        np.subtract(self.inp, p, out=change)
+        change *= on
+        change *= self.build
+        np.subtract(1.0, on, out=fading)
+        fading *= p
+        fading *= self.decay
+        change -= fading
         if self.gated:
             change *= self.gate
         p += change
