@@ -180,10 +180,10 @@ def test_cli_rehearse_reports_an_incomplete_run():
     import json
 
     result = runner.invoke(
-        app, ["plan", "rehearse", str(FIG1), "--seeds", "1", "--json", "--time-limit", "900"]
+        app, ["plan", "rehearse", str(FIG1), "--seeds", "1", "--json", "--time-limit", "500"]
     )
     assert result.exit_code == 0, result.output
     (record,) = json.loads(result.output)
     assert not record["complete"] and record["order"] == []
     assert len(record["active_actions"]) == 1 and record["active_actions"][0] in ("A1", "A3")
-    assert len(record["searched_objects"]) == 1
+    assert len(record["searched_objects"]) == 1, result.output
