@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -30,6 +29,7 @@ from .couplings import (
 )
 from .field import NeuralField
 from .memory import Preshape
+from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
 from .sigmoids import AbsSigmoid, ExpSigmoid
 from .sources import TimedBoost
 from .stepper import _group_key, _is_constant
@@ -50,71 +50,6 @@ def numba_available() -> bool:
     return True
 
 
-class _Program:
-    """Collects memory regions and ops while an architecture is translated."""
-
-    def __init__(self) -> None:
-        from . import numba_kernels as kernels
-
-        self.k = kernels
-        self.size = 0
-        self.initial: list[tuple[int, np.ndarray]] = []
-        self.ops: list[list[int]] = []
-        self.fops: list[list[float]] = []
-        self.idx: list[np.ndarray] = []
-        self.idx_size = 0
-        self.mats: list[np.ndarray] = []
-        self.mats_size = 0
-
-    def alloc(self, n: int, value: np.ndarray | float | None = None) -> int:
-        offset = self.size
-        self.size += int(n)
-        if value is not None:
-            self.initial.append((offset, np.broadcast_to(np.asarray(value, float), (n,)).copy()))
-        return offset
-
-    def index(self, array: np.ndarray) -> int:
-        offset = self.idx_size
-        self.idx.append(np.asarray(array, dtype=np.int64).ravel())
-        self.idx_size += self.idx[-1].size
-        return offset
-
-    def matrix(self, array: np.ndarray) -> int:
-        offset = self.mats_size
-        self.mats.append(np.asarray(array, dtype=np.float64).ravel())
-        self.mats_size += self.mats[-1].size
-        return offset
-
-    def op(self, code: int, *ints: int, floats: tuple[float, ...] = ()) -> None:
-        row = [code, *[int(i) for i in ints]]
-        row += [0] * (self.k.WIDTH - len(row))
-        self.ops.append(row)
-        self.fops.append(list(floats) + [0.0] * (4 - len(floats)))
-
-    def arrays(self):
-        ops = np.array(self.ops, dtype=np.int64).reshape(-1, self.k.WIDTH)
-        fops = np.array(self.fops, dtype=np.float64).reshape(-1, 4)
-        idx = np.concatenate(self.idx) if self.idx else np.zeros(1, np.int64)
-        mats = np.concatenate(self.mats) if self.mats else np.zeros(1)
-        return ops, fops, idx, mats
-
-
-@dataclass
-class _Block:
-    """Memory of one stack of fields (the grouping of the reference stepper)."""
-
-    fields: list[NeuralField]
-    u: int
-    f: int
-    inp: int
-    const: int
-    ext: int | None
-    n: int  # samples in the whole stack
-    size: int  # samples per field
-    operator: ConvolutionOperator | None
-    big: bool  # lateral interaction computed by numpy between interpreter calls
-
-
 class NumbaStepper:
     """Executes an architecture with the compiled interpreter (see the module docstring)."""
 
@@ -122,7 +57,7 @@ class NumbaStepper:
         if architecture.dtype != np.float64:
             raise ValueError("the numba backend runs float64 only")
         self.architecture = architecture
-        self.p = p = _Program()
+        self.p = Program()
         dt = architecture.dt
         elements = list(architecture.elements.values())
         by_key: dict[tuple, list[NeuralField]] = defaultdict(list)
@@ -135,6 +70,14 @@ class NumbaStepper:
             c for c in connections if any(isinstance(k, NUMPY_ONLY) for k in c.couplings)
         ]
         needs_ext = {c.target.name for c in numpy_chains}
+        self._lay_out(elements, needs_ext)
+        self._write_program(connections, numpy_chains, dt)
+        self._bind_memory(elements)
+
+    def _lay_out(self, elements, needs_ext) -> None:
+        """Memory for fields (stack by stack), traces and sources."""
+        p, architecture = self.p, self.architecture
+        connections = architecture.connections
         # -- memory: fields group by group (stacks stay contiguous for numpy's lateral ops)
         self.u, self.f, self.inp, self.const, self.ext = {}, {}, {}, {}, {}
         self.numpy_laterals = []
@@ -146,7 +89,7 @@ class NumbaStepper:
         for fields in self.groups:
             size = int(np.prod(fields[0].sizes))
             count = len(fields)
-            u0 = np.concatenate([_state(f, f.sizes).ravel() for f in fields])
+            u0 = np.concatenate([previous_state(f, f.sizes).ravel() for f in fields])
             u_block = p.alloc(size * count, u0)
             f_block = p.alloc(size * count)
             inp_block = p.alloc(size * count)
@@ -177,7 +120,7 @@ class NumbaStepper:
                     noise_of[f.name] = noise_column + k * size
                 noise_column += size * count
             self.blocks.append(
-                _Block(
+                Block(
                     fields,
                     u_block,
                     f_block,
@@ -204,7 +147,7 @@ class NumbaStepper:
         self.gate = {}
         for t in self.traces:
             size = int(np.prod(t.sizes))
-            self.u[t.name] = (p.alloc(size, _state(t, t.sizes).ravel()), size)
+            self.u[t.name] = (p.alloc(size, previous_state(t, t.sizes).ravel()), size)
             self.f[t.name] = self.u[t.name]
             self.inp[t.name] = (p.alloc(size), size)
             self.const[t.name] = (p.alloc(size), size, 0.0)
@@ -217,7 +160,12 @@ class NumbaStepper:
             value = np.asarray(s.output, dtype=float)
             self.f[s.name] = (p.alloc(value.size, value.ravel()), value.size)
         self.program_constants(connections)
-        # -- the per-step program -----------------------------------------------------------
+        self._lateral_ops, self._noise_of = lateral_ops, noise_of
+
+    def _write_program(self, connections, numpy_chains, dt) -> None:
+        """The ops of one step, in the order of the reference stepper."""
+        p = self.p
+        lateral_ops, noise_of = self._lateral_ops, self._noise_of
         k = p.k
         for s in self.sources:
             if isinstance(s, TimedBoost):
@@ -305,7 +253,7 @@ class NumbaStepper:
                     floats=(f.global_inhibition,),
                 )
         for b in self.blocks:
-            for start, stop in _uniform_runs(b.fields, lambda f: (f.tau, f.input_noise_gain)):
+            for start, stop in uniform_runs(b.fields, lambda f: (f.tau, f.input_noise_gain)):
                 first = b.fields[start]
                 scale = math.sqrt(dt) / first.tau * first.input_noise_gain
                 p.op(
@@ -327,7 +275,7 @@ class NumbaStepper:
                 floats=(dt / t.tau_build, dt / t.tau_decay, t.threshold, 1.0 / t.beta),
             )
         for b in self.blocks:
-            runs = _uniform_runs(b.fields, lambda f: (f.sigmoid.beta, f.sigmoid.threshold))
+            runs = uniform_runs(b.fields, lambda f: (f.sigmoid.beta, f.sigmoid.threshold))
             for start, stop in runs:
                 self.program_sigmoid(
                     b.fields[start],
@@ -335,7 +283,11 @@ class NumbaStepper:
                     b.u + start * b.size,
                     (stop - start) * b.size,
                 )
-        # -- memory and views ---------------------------------------------------------------
+
+    def _bind_memory(self, elements) -> None:
+        """Allocate the memory, fill it, and make the elements look into it."""
+        p, architecture = self.p, self.architecture
+        lateral_ops = self._lateral_ops
         self.M = np.zeros(p.size)
         for offset, values in p.initial:
             self.M[offset : offset + values.size] = values
@@ -484,7 +436,7 @@ class NumbaStepper:
         kept = [i for i, m in enumerate(mapping) if m is not None]
         reduced_shape = tuple(shape[i] for i in kept)
         source = offset
-        if len(dropped) == 1 and _identity(mapping) and reduced_shape == tuple(out_shape):
+        if len(dropped) == 1 and identity_order(mapping) and reduced_shape == tuple(out_shape):
             axis = dropped[0]
             outer, inner = int(np.prod(shape[:axis])), int(np.prod(shape[axis + 1 :]))
             mode = {"sum": k.SUM, "max": k.MAX, "min": k.MIN, "mean": k.MEAN}[proj.compression]
@@ -501,7 +453,9 @@ class NumbaStepper:
             )
             n_red = int(np.prod(reduced_shape))
             reduced = (
-                out if reduced_shape == tuple(out_shape) and _identity(mapping) else p.alloc(n_red)
+                out
+                if reduced_shape == tuple(out_shape) and identity_order(mapping)
+                else p.alloc(n_red)
             )
             mode = {"sum": k.SUM, "max": k.MAX, "min": k.MIN, "mean": k.MEAN}[proj.compression]
             p.op(
@@ -586,23 +540,3 @@ class NumbaStepper:
             for apply in chain:
                 x = apply(x)
             np.add(target, x, out=target)
-
-
-def _uniform_runs(fields, key) -> list[tuple[int, int]]:
-    """Consecutive index ranges of fields that share ``key`` (one op can serve each run)."""
-    runs, start = [], 0
-    for i in range(1, len(fields) + 1):
-        if i == len(fields) or key(fields[i]) != key(fields[start]):
-            runs.append((start, i))
-            start = i
-    return runs
-
-
-def _identity(mapping) -> bool:
-    kept = [m for m in mapping if m is not None]
-    return kept == sorted(kept)
-
-
-def _state(element, sizes) -> np.ndarray:
-    previous = np.asarray(element._activation)
-    return previous if previous.shape == tuple(sizes) else element.initial_activation()
