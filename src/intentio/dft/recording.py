@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -117,6 +117,11 @@ class Recorder:
         """Write the recording to an HDF5 file (temporary name, then rename)."""
         return save_recording(self.recording(), path)
 
+    @staticmethod
+    def load(path: str | os.PathLike) -> Recording:
+        """Read a file written by :meth:`save`."""
+        return load_recording(path)
+
 
 def _json(value: Any) -> str:
     return json.dumps(value, default=lambda v: v.tolist() if hasattr(v, "tolist") else str(v))
@@ -170,12 +175,3 @@ def load_recording(path: str | os.PathLike) -> Recording:
             float(f.attrs["dt"]),
             params,
         )
-
-
-def load(path: str | os.PathLike) -> Recording:
-    """Alias of :func:`load_recording`."""
-    return load_recording(path)
-
-
-Recorder.load = staticmethod(load_recording)  # Recorder.load(path) reads a saved recording
-__all__: Sequence[str] = ("Recorder", "Recording", "save_recording", "load_recording")
