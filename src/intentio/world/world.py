@@ -140,8 +140,6 @@ class World:
             return self.arm.target_yaw
         # fingers close along the gripper x axis: across the object's narrow side (its y)
         yaw = best.yaw + math.pi / 2 if best.shape in ("block", "banana") else best.yaw
-        if best.shape == "banana":
-            yaw = best.yaw + math.pi / 2
         current = self.arm.yaw
         # the gripper is symmetric: pick the equivalent yaw closest to the current one
         candidates = [yaw + k * math.pi for k in range(-2, 3)]
