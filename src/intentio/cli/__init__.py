@@ -1,0 +1,8 @@
+"""The ``intentio`` command line: one module per command group, all on :data:`app`."""
+
+from __future__ import annotations
+
+from . import dft, plan, world  # noqa: F401  (register their commands)
+from .apps import app
+
+__all__ = ["app"]

@@ -1,0 +1,3 @@
+from intentio.cli import app
+
+app()
