@@ -61,6 +61,7 @@ from intentio.dft import (
 from intentio.plans import Plan, action_concepts, object_concepts
 
 from .parameters import ConceptParameters
+from .ports import InputPort, OutputPort
 
 PREFIX = "concepts."
 
@@ -133,6 +134,32 @@ class ConceptualStructure:
         self["plan.loaded"].value = self.parameters.start_strength
 
     # -- wiring to the rest of the agent ----------------------------------------------------
+    @property
+    def outputs(self) -> dict[str, OutputPort]:
+        """Ports for the rest of the agent (see the module docstring for their meaning)."""
+        ca, co = len(self.action_concepts), len(self.object_concepts)
+        n_o = self.parameters.max_objects
+        shapes = {
+            "action": ("production.action", (ca,)),
+            "object": ("production.object", (co,)),
+            "target": ("target", (n_o,)),
+            "reference": ("reference", (n_o,)),
+            "searched": ("searched", (n_o,)),
+            "relative_to": ("relative_to", (n_o,)),
+            "complete": ("complete", ()),
+        }
+        return {k: OutputPort(PREFIX + name, shape=s) for k, (name, s) in shapes.items()}
+
+    @property
+    def inputs(self) -> dict[str, InputPort]:
+        """``match`` (0-D perceptual match of the searched object) and ``motor_cos`` (0-D
+        motor condition of satisfaction of the active action)."""
+        p = self.parameters
+        return {
+            "match": InputPort(PREFIX + "FOUND", couplings=(StaticGain(p.match_gain),)),
+            "motor_cos": InputPort(PREFIX + "ACOS", couplings=(StaticGain(p.cos_gain),)),
+        }
+
     def connect_match(self, source: Element | str, *couplings) -> None:
         """The perceptual match for the searched object: a 0-D signal (the feature-match
         node) or one per object index (N_O); ``couplings`` shape it."""
