@@ -60,3 +60,41 @@ class ConceptParameters:
         """Raise ValueError for unusable sizes."""
         if self.max_actions < 1 or self.max_objects < 2:
             raise ValueError("ConceptParameters: need max_actions >= 1 and max_objects >= 2")
+
+
+# -- index memory ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class IndexMemoryParameters:
+    """Index memory (MODEL.md 4.4): object index x table plane, one self-sustained peak per
+    written index. Times in ms; gains in activation units; widths in samples (1 cm each on the
+    default grid)."""
+
+    resting_level: float = -5.0
+    tau: float = 50.0
+    noise: float = 0.05  # small: a stored location must not wander over a whole plan (~60 s)
+    beta: float = 100.0  # AbsSigmoid steepness, as the concept nodes
+    # Mexican hat within each slice (sigma 0 along the index: slices do not interact). Scanned
+    # on the 1 cm grid: 20 / 15 holds a peak of ~60 samples (4 cm across, an object) for > 3 s
+    # without inputs and without spreading; weaker excitation (12 / 6) lets it decay, weaker
+    # inhibition (20 / 8) lets it spread over the table
+    excitation: float = 20.0
+    excitation_sigma: float = 2.0
+    inhibition: float = 15.0
+    inhibition_sigma: float = 5.0
+    # a write is a three-way AND: index (ridge over space) + location (ridge over indices) +
+    # gate (homogeneous); 2 each reaches -5 + 6 = +1 only where all three coincide
+    write_gain: float = 2.0
+    # reading: the boosted slice's stored peak reaches -5 + 3 + 3 = +1 in the read-out
+    readout_tau: float = 20.0
+    readout_memory_gain: float = 3.0
+    readout_index_gain: float = 3.0
+
+    def __post_init__(self) -> None:
+        if (
+            self.write_gain * 3 + self.resting_level <= 0
+            or self.write_gain * 2 + self.resting_level >= 0
+        ):
+            raise ValueError(
+                "IndexMemoryParameters: write_gain must make only the AND of all three write "
+                f"inputs supra-threshold (2 x gain < {-self.resting_level} < 3 x gain)"
+            )
