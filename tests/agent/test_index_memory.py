@@ -27,9 +27,11 @@ def memory():
         arch.add(ExternalInput(f"test.{name}", shape))
     for name in ("index", "location", "gate"):
         wire(arch, OutputPort(f"test.{name}"), memory.inputs[name])
-    wire(arch, OutputPort("test.read"), memory.inputs["read_index"])
+    wire(arch, OutputPort("test.read"), memory.inputs["read.reach"])
     arch.add(NeuralField("test.reach", sizes=GRID.shape, tau=20.0, input_noise_gain=0.0))
-    arch.connect(memory.outputs["recall"].element, "test.reach", recall_over_indices(N_O, GRID))
+    arch.connect(
+        memory.outputs["recall.reach"].element, "test.reach", recall_over_indices(N_O, GRID)
+    )
     return arch, memory
 
 
@@ -81,10 +83,10 @@ def test_read_boost_recalls_only_the_boosted_location(memory):
     write(arch, 2, -0.02, -0.05)
     x, y = peak(arch, 1)  # writing O2 left O1 alone
     assert abs(x - 0.12) <= 0.01 and abs(y - 0.14) <= 0.01
-    assert arch["index_memory.recall"].output.max() < 0.5  # nothing read yet
+    assert arch["index_memory.recall.reach"].output.max() < 0.5  # nothing read yet
     arch["test.read"].value = np.eye(N_O)[2]
     arch.run(duration=300.0)
-    recalled = arch["index_memory.recall"].output
+    recalled = arch["index_memory.recall.reach"].output
     assert recalled[2].max() > 0.5 and recalled[1].max() < 0.5
     reach_input = arch["test.reach"].activation - arch["test.reach"].resting_level
     x, y = GRID.centroid(reach_input, threshold=0.5)

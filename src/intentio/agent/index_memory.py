@@ -4,10 +4,11 @@
 object's table location. A write is the AND of three inputs: the object index being written
 (``index``, N_O, e.g. the conceptual structure's ``searched`` output), the location
 (``location``, rows x cols, the attended object's allocentric position or a relational location)
-and a gate (``gate``, 0-D, the search CoS / match). Reading: boosting an index (``read_index``,
-N_O, e.g. the active action's ``target``) brings that slice's stored peak through the read-out
-field ``recall`` (N_O, rows, cols); contract it over the index with :func:`recall_over_indices`
-to get a 2-D location (Reach's target input).
+and a gate (``gate``, 0-D, the search CoS / match). Reading: every reader (e.g. ``reach``,
+``relation``) has its own read-out field, so two readers may recall two objects at once;
+boosting an index through ``read.<reader>`` (N_O, e.g. the active action's ``target``) brings
+that slice's stored peak through ``recall.<reader>`` (N_O, rows, cols); contract it over the
+index with :func:`recall_over_indices` to get a 2-D location (Reach's target input).
 """
 
 from __future__ import annotations
@@ -43,6 +44,7 @@ def build_index_memory(
     max_objects: int,
     params: IndexMemoryParameters | None = None,
     prefix: str = "index_memory.",
+    readers: tuple[str, ...] = ("reach",),
 ) -> IndexMemory:
     """Add the index memory under ``prefix``; return its ports."""
     p = params or IndexMemoryParameters()
@@ -62,17 +64,6 @@ def build_index_memory(
             input_noise_gain=p.noise,
         )
     )
-    arch.add(
-        NeuralField(
-            prefix + "recall",
-            sizes=shape,
-            tau=p.readout_tau,
-            resting_level=p.resting_level,
-            sigmoid=sigmoid,
-            input_noise_gain=p.noise,
-        )
-    )
-    arch.connect(prefix + "field", prefix + "recall", StaticGain(p.readout_memory_gain))
     write = StaticGain(p.write_gain)
     inputs = {
         "index": InputPort(
@@ -82,14 +73,25 @@ def build_index_memory(
             prefix + "field", couplings=(Projection((1, 2), shape), write), shape=grid.shape
         ),
         "gate": InputPort(prefix + "field", couplings=(Projection((), shape), write), shape=()),
-        "read_index": InputPort(
-            prefix + "recall",
+    }
+    outputs = {"memory": OutputPort(prefix + "field", shape=shape)}
+    for reader in readers:
+        recall = f"{prefix}recall.{reader}"
+        arch.add(
+            NeuralField(
+                recall,
+                sizes=shape,
+                tau=p.readout_tau,
+                resting_level=p.resting_level,
+                sigmoid=sigmoid,
+                input_noise_gain=p.noise,
+            )
+        )
+        arch.connect(prefix + "field", recall, StaticGain(p.readout_memory_gain))
+        inputs[f"read.{reader}"] = InputPort(
+            recall,
             couplings=(Projection((0,), shape), StaticGain(p.readout_index_gain)),
             shape=(max_objects,),
-        ),
-    }
-    outputs = {
-        "memory": OutputPort(prefix + "field", shape=shape),
-        "recall": OutputPort(prefix + "recall", shape=shape),
-    }
+        )
+        outputs[f"recall.{reader}"] = OutputPort(recall, shape=shape)
     return IndexMemory(prefix, grid, max_objects, inputs, outputs)
