@@ -6,6 +6,11 @@ from . import gl  # noqa: F401
 
 # isort: split
 
+# MuJoCo's warnings go to logging instead of a MUJOCO_LOG.TXT in the current directory
+from . import mujoco_log  # noqa: F401
+
+# isort: split
+
 from .camera import (
     CameraPose,
     Intrinsics,
