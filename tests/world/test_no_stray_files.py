@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import logging
 
-import mujoco
 import numpy as np
 
-import intentio.world  # noqa: F401  (installs the warning handler)
+import intentio.world  # noqa: F401  (chooses the GL backend, installs the warning handler)
 
 
 def test_mujoco_warnings_are_logged_not_written_to_the_current_directory(
     tmp_path, monkeypatch, caplog
 ):
+    import mujoco  # after intentio.world, which must choose MUJOCO_GL first
+
     monkeypatch.chdir(tmp_path)
     model = mujoco.MjModel.from_xml_string(
         '<mujoco><worldbody><body><freejoint/><geom size=".1"/></body></worldbody></mujoco>'
