@@ -91,3 +91,15 @@ def test_read_boost_recalls_only_the_boosted_location(memory):
     reach_input = arch["test.reach"].activation - arch["test.reach"].resting_level
     x, y = GRID.centroid(reach_input, threshold=0.5)
     assert abs(x + 0.02) <= 0.015 and abs(y + 0.05) <= 0.015
+
+
+def test_a_write_held_on_for_seconds_stays_one_object_wide(memory):
+    arch, _ = memory
+    arch["test.index"].value = np.eye(N_O)[1]
+    arch["test.location"].value = blob(0.12, 0.14)
+    arch["test.gate"].value = 1.0
+    arch.run(duration=3000.0)
+    slice_1 = arch["index_memory.field"].activation[1]
+    assert (slice_1 > 0).sum() < 150  # about an object's footprint of 1 cm samples
+    x, y = peak(arch, 1)
+    assert abs(x - 0.12) <= 0.01 and abs(y - 0.14) <= 0.01

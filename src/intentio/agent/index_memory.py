@@ -64,6 +64,14 @@ def build_index_memory(
             input_noise_gain=p.noise,
         )
     )
+    slice_total = Projection((0, None, None), (max_objects,), "sum")
+    arch.connect(
+        prefix + "field",
+        prefix + "field",
+        slice_total,
+        Projection((0,), shape),
+        StaticGain(-p.slice_inhibition),
+    )
     write = StaticGain(p.write_gain)
     inputs = {
         "index": InputPort(

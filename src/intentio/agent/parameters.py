@@ -73,14 +73,18 @@ class IndexMemoryParameters:
     tau: float = 50.0
     noise: float = 0.05  # small: a stored location must not wander over a whole plan (~60 s)
     beta: float = 100.0  # AbsSigmoid steepness, as the concept nodes
-    # Mexican hat within each slice (sigma 0 along the index: slices do not interact). Scanned
-    # on the 1 cm grid: 20 / 15 holds a peak of ~60 samples (4 cm across, an object) for > 3 s
-    # without inputs and without spreading; weaker excitation (12 / 6) lets it decay, weaker
-    # inhibition (20 / 8) lets it spread over the table
-    excitation: float = 20.0
+    # Mexican hat within each slice (sigma 0 along the index: slices do not interact), plus an
+    # inhibition by the slice's own total output, so that a write held on for seconds cannot
+    # spread: with index and gate on, the whole slice sits at -1 and a kernel that is net
+    # excitatory for wide peaks (the first choice, 20 / 15 without the slice term) spread over
+    # the table within 2.4 s. Scanned on the 1 cm grid: 35 / 15 with 0.1 per sample of output
+    # holds a ~60-sample peak (an object, 4 cm across) at its place (< 1 mm) for 3 s after a
+    # write of 0.4 s or of 3 s; with the slice term, 20 / 15 let the peak decay.
+    excitation: float = 35.0
     excitation_sigma: float = 2.0
     inhibition: float = 15.0
     inhibition_sigma: float = 5.0
+    slice_inhibition: float = 0.1  # per unit of output summed over the slice
     # a write is a three-way AND: index (ridge over space) + location (ridge over indices) +
     # gate (homogeneous); 2 each reaches -5 + 6 = +1 only where all three coincide
     write_gain: float = 2.0
