@@ -98,3 +98,79 @@ class IndexMemoryParameters:
                 "IndexMemoryParameters: write_gain must make only the AND of all three write "
                 f"inputs supra-threshold (2 x gain < {-self.resting_level} < 3 x gain)"
             )
+
+
+# -- relations ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RelationParameters:
+    """Spatial relations (MODEL.md 6): templates, the coordinate transform, the location
+    field and the geometry that judges a placement. Times in ms, lengths in metres of the table
+    frame (converted to samples by the table grid), angles in radians, gains in activation
+    units."""
+
+    # -- template geometry (cedar SpatialTemplate: Gaussian over angle and log distance) -----
+    # centre-to-centre distance of a placement beside the reference: 1.5 object widths, so a
+    # banana (footprint radius 6.3 cm) beside a plate (7 cm) still leaves a gap of ~2 cm
+    object_width: float = 0.10
+    preferred_distance: float = 0.15
+    angular_sigma: float = 0.35  # MODEL.md 6.2 simulated check: one peak within ~10 deg
+    radial_sigma: float = 0.3  # log units: the cone's weight halves at 0.7x and 1.4x distance
+    # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
+    # (radius ~5 cm) as strong as the cones' (equal transform peaks)
+    spot_sigma: float = 0.05
+    template_radius: float = 0.25  # offsets covered by the template field (51 x 51 at 1 cm)
+    # -- template field: input-driven, the selected template (what the transform convolves) --
+    template_tau: float = 20.0
+    template_resting_level: float = -5.0
+    template_gain: float = 8.0  # a template's peak reaches -5 + 8 = +3 (logistic 0.95)
+    template_beta: float = 1.0  # logistic steepness: graded, so the best offset stays marked
+    # -- reference field: input-driven copy of the recalled reference location -------------
+    reference_tau: float = 20.0
+    reference_gain: float = 6.0  # a recalled peak (output ~1) reaches -5 + 6 = +1
+    # -- location field: selective, one peak (MODEL.md 6.2 check: h -5, kernel 6 sigma 3,
+    # global -0.05, tau 50) -------------------------------------------------------------------
+    resting_level: float = -5.0
+    tau: float = 50.0
+    beta: float = 100.0
+    noise: float = 1.0  # breaks the symmetry of next_to's ring
+    excitation: float = 6.0
+    excitation_sigma: float = 3.0  # samples
+    global_inhibition: float = -0.05
+    # the transform's peak for a recalled reference peak of `reference_radius`: below threshold
+    # alone; the Place boost (3) lifts it to +2 so only an intended placement forms a peak
+    transform_amplitude: float = 4.0
+    reference_radius: float = 0.05  # a recalled index-memory peak: ~90 output samples (measured)
+    boost_gain: float = 3.0
+    # occupied places (input-driven field): an object's footprint (output ~1) reaches
+    # -5 + 6 = +1, the reference's own footprint is cancelled by its recalled location (-6);
+    # the output, blurred so the placed object's centre keeps its radius away, inhibits
+    occupancy_gain: float = 6.0
+    occupancy_inhibition: float = 12.0
+    occupancy_sigma: float = 0.025
+    # -- CoS node: on while the location field holds a peak --------------------------------
+    cos_tau: float = 20.0
+    cos_gain: float = 7.0  # max output of a peak (~1) reaches -5 + 7 = +2; rest (1e-3) cannot
+    # -- evaluation from ground truth (report), not used by the network --------------------
+    angular_tolerance: float = 0.5236  # 30 deg around the relation's axis (MODEL.md 6.3)
+    on_top_tolerance: float = 0.03  # target centre this close to the reference's centre
+
+    def __post_init__(self) -> None:
+        if not 0 < self.object_width <= self.preferred_distance <= 2 * self.object_width:
+            raise ValueError(
+                "RelationParameters: preferred_distance must lie between one and two "
+                f"object widths ({self.object_width} .. {2 * self.object_width} m), got "
+                f"{self.preferred_distance}"
+            )
+        if self.template_radius <= self.preferred_distance:
+            raise ValueError(
+                "RelationParameters: template_radius must exceed preferred_distance "
+                f"({self.template_radius} <= {self.preferred_distance}); the templates "
+                "would be cut off before their preferred distance"
+            )
+        peak = self.resting_level + self.transform_amplitude
+        if peak >= 0 or peak + self.boost_gain <= 0:
+            raise ValueError(
+                "RelationParameters: the transform alone must stay below threshold and reach "
+                f"it with the boost (resting {self.resting_level}, transform "
+                f"{self.transform_amplitude}, boost {self.boost_gain})"
+            )
