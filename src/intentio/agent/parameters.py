@@ -114,11 +114,14 @@ class RelationParameters:
     object_width: float = 0.10
     preferred_distance: float = 0.15
     angular_sigma: float = 0.35  # MODEL.md 6.2 simulated check: one peak within ~10 deg
-    radial_sigma: float = 0.3  # log units: the cone's weight halves at 0.7x and 1.4x distance
+    # log units: the cone's weight halves at 0.6x and 1.7x the distance; 0.3 was too narrow
+    # for a placement to move past an object lying at the preferred place (no peak formed)
+    radial_sigma: float = 0.45
     # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
     # (radius ~5 cm) as strong as the cones' (equal transform peaks)
     spot_sigma: float = 0.05
-    template_radius: float = 0.25  # offsets covered by the template field (51 x 51 at 1 cm)
+    # offsets covered by the template field (61 x 61 at 1 cm); the cones fall to 0.3 there
+    template_radius: float = 0.30
     # -- template field: input-driven, the selected template (what the transform convolves) --
     template_tau: float = 20.0
     template_resting_level: float = -5.0
@@ -137,10 +140,10 @@ class RelationParameters:
     excitation_sigma: float = 3.0  # samples
     global_inhibition: float = -0.05
     # the transform's peak for a recalled reference peak of `reference_radius`: below threshold
-    # alone; the Place boost (3) lifts it to +2 so only an intended placement forms a peak
-    transform_amplitude: float = 4.0
+    # alone; the Place boost (3.5) lifts it to +3 so only an intended placement forms a peak
+    transform_amplitude: float = 4.5
     reference_radius: float = 0.05  # a recalled index-memory peak: ~90 output samples (measured)
-    boost_gain: float = 3.0
+    boost_gain: float = 3.5
     # occupied places (input-driven field): an object's footprint (output ~1) reaches
     # -5 + 6 = +1, the reference's own footprint is cancelled by its recalled location (-6);
     # the output, blurred so the placed object's centre keeps its radius away, inhibits
@@ -148,7 +151,9 @@ class RelationParameters:
     occupancy_inhibition: float = 12.0
     occupancy_sigma: float = 0.025
     # -- CoS node: on while the location field holds a peak --------------------------------
-    cos_tau: float = 20.0
+    # slow: the CoS rises ~125 ms after the first peak, when the competition between places
+    # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
+    cos_tau: float = 100.0
     cos_gain: float = 7.0  # max output of a peak (~1) reaches -5 + 7 = +2; rest (1e-3) cannot
     # -- evaluation from ground truth (report), not used by the network --------------------
     angular_tolerance: float = 0.5236  # 30 deg around the relation's axis (MODEL.md 6.3)

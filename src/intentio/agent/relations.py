@@ -207,7 +207,9 @@ def _mean_transform_peak(templates: np.ndarray, grid: TableGrid, p: RelationPara
     ``reference_radius``, output 1) convolved with the template field's output for that
     relation: the transform gain divides by it, so the transform peaks at about
     ``transform_amplitude`` whichever relation is selected."""
-    outputs = ExpSigmoid(beta=p.template_beta)(p.template_resting_level + p.template_gain * templates)
+    outputs = ExpSigmoid(beta=p.template_beta)(
+        p.template_resting_level + p.template_gain * templates
+    )
     radius = p.reference_radius / grid.resolution
     half = math.ceil(radius)
     rows, cols = np.mgrid[-half : half + 1, -half : half + 1]

@@ -1,0 +1,288 @@
+"""Spatial relations (MODEL.md 6.3): the registry's geometry, and the sub-network driven
+through its ports with scripted inputs (and once through the index memory)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy import ndimage
+
+from intentio.agent.index_memory import build_index_memory, recall_over_indices
+from intentio.agent.parameters import RelationParameters
+from intentio.agent.ports import OutputPort, wire
+from intentio.agent.relations import (
+    RELATION_TABLE,
+    build_relations,
+    distance_to_ideal,
+    relation_holds,
+    relation_selection,
+    relation_templates,
+    template_offsets,
+)
+from intentio.agent.table_grid import TableGrid
+from intentio.dft import Architecture, ExternalInput
+from intentio.plans import RELATIONS, object_concepts
+
+GRID = TableGrid.over_table((0.6, 0.5), resolution=0.01)
+PARAMS = RelationParameters()
+REFERENCE = (-0.02, -0.05)  # the green plate of the Figure-1 scene
+DT = 5.0
+# where each relation must put the target, as the robot sees the table (it looks along +x)
+AXES = {
+    "left_of": (0.0, 1.0),
+    "right_of": (0.0, -1.0),
+    "in_front_of": (-1.0, 0.0),
+    "behind": (1.0, 0.0),
+}
+
+
+# -- geometry -------------------------------------------------------------------------------
+def test_registry_has_one_entry_per_vocabulary_relation_in_order():
+    assert tuple(RELATION_TABLE) == RELATIONS
+
+
+@pytest.mark.parametrize("relation", list(AXES))
+def test_directional_relations_hold_on_their_side_of_the_table_frame(relation):
+    ax, ay = AXES[relation]
+    ref = np.array([0.05, -0.03])
+    d = PARAMS.preferred_distance
+    assert relation_holds(relation, ref + d * np.array([ax, ay]), ref)
+    assert not relation_holds(relation, ref - d * np.array([ax, ay]), ref)  # opposite side
+    assert not relation_holds(relation, ref + d * np.array([ay, ax]), ref)  # 90 deg off
+    # 25 deg off the axis still holds, 35 deg does not
+    for degrees, expected in ((25, True), (35, False)):
+        angle = math.atan2(ay, ax) + math.radians(degrees)
+        assert (
+            relation_holds(relation, ref + d * np.array([math.cos(angle), math.sin(angle)]), ref)
+            is expected
+        )
+    assert not relation_holds(relation, ref + 0.05 * np.array([ax, ay]), ref)  # too close
+    assert not relation_holds(relation, ref + 0.3 * np.array([ax, ay]), ref)  # too far
+    assert distance_to_ideal(relation, ref + d * np.array([ax, ay]), ref) == pytest.approx(0.0)
+    assert distance_to_ideal(relation, ref + (d + 0.02) * np.array([ax, ay]), ref) == (
+        pytest.approx(0.02)
+    )
+
+
+def test_frame_left_is_plus_y_in_front_is_toward_the_robot():
+    assert relation_holds("left_of", (0.0, 0.15), (0.0, 0.0))
+    assert relation_holds("right_of", (0.0, -0.15), (0.0, 0.0))
+    assert relation_holds("in_front_of", (-0.15, 0.0), (0.0, 0.0))
+    assert relation_holds("behind", (0.15, 0.0), (0.0, 0.0))
+
+
+def test_next_to_holds_on_any_side_one_to_two_widths_away():
+    w = PARAMS.object_width
+    for angle in np.linspace(0, 2 * math.pi, 8, endpoint=False):
+        unit = np.array([math.cos(angle), math.sin(angle)])
+        assert relation_holds("next_to", 1.5 * w * unit, (0, 0))
+        assert not relation_holds("next_to", 0.5 * w * unit, (0, 0))
+        assert not relation_holds("next_to", 2.5 * w * unit, (0, 0))
+        assert distance_to_ideal("next_to", 1.7 * w * unit, (0, 0)) == pytest.approx(
+            1.7 * w - PARAMS.preferred_distance
+        )
+
+
+def test_on_top_of_holds_only_at_the_reference():
+    assert relation_holds("on_top_of", (0.11, 0.02, 0.05), (0.1, 0.0))  # z is ignored
+    assert not relation_holds("on_top_of", (0.15, 0.0), (0.1, 0.0))
+    assert distance_to_ideal("on_top_of", (0.13, 0.04), (0.1, 0.0)) == pytest.approx(0.05)
+
+
+def test_unknown_relation_names_the_known_ones():
+    with pytest.raises(ValueError, match="left_of"):
+        relation_holds("above", (0, 0), (0, 0))
+
+
+@pytest.mark.parametrize("relation", RELATIONS)
+def test_templates_peak_where_the_relation_says(relation):
+    templates = relation_templates(GRID, PARAMS)
+    dx, dy = template_offsets(GRID, PARAMS)
+    t = templates[RELATIONS.index(relation)]
+    best = np.unravel_index(np.argmax(t), t.shape)
+    offset = np.array([dx[best], dy[best]])
+    assert t.max() == pytest.approx(1.0, abs=0.05)
+    if relation == "on_top_of":
+        assert np.allclose(offset, 0.0)
+    else:
+        assert t[t.shape[0] // 2, t.shape[1] // 2] == 0.0  # nothing at zero offset (cedar)
+        assert np.hypot(*offset) == pytest.approx(PARAMS.preferred_distance, abs=0.015)
+        assert relation_holds(relation, offset, (0.0, 0.0))
+    if relation == "next_to":  # a ring: as strong on every side
+        angles = np.linspace(0, 2 * math.pi, 12, endpoint=False)
+        d = PARAMS.preferred_distance
+        ring = RELATION_TABLE["next_to"].template(d * np.cos(angles), d * np.sin(angles), PARAMS)
+        assert np.allclose(ring, 1.0)
+
+
+def test_relation_selection_picks_the_relation_concepts_in_order():
+    concepts = object_concepts()
+    production = np.zeros(len(concepts))
+    production[concepts.index("green")] = 1.0
+    production[concepts.index("behind")] = 1.0
+    selection = relation_selection().build((len(concepts),), None, float)
+    assert np.array_equal(selection(production), np.eye(len(RELATIONS))[RELATIONS.index("behind")])
+
+
+# -- the sub-network through its ports ------------------------------------------------------
+def disc(xy, radius: float) -> np.ndarray:
+    """A footprint of output 1 (a recalled peak or an object in scene memory)."""
+    rows, cols = np.indices(GRID.shape)
+    r, c = GRID.to_samples(*xy)
+    return (np.hypot(rows - r, cols - c) <= radius / GRID.resolution).astype(float)
+
+
+def scripted(backend: str, seed: int = 1, prefix: str = "relations."):
+    arch = Architecture(dt=DT, seed=seed, backend=backend)
+    relations = build_relations(arch, GRID, PARAMS, prefix=prefix)
+    for name, port in relations.inputs.items():
+        arch.add(ExternalInput(f"test.{name}", port.shape))
+        wire(arch, OutputPort(f"test.{name}"), port)
+    return arch, relations
+
+
+def select(arch, relation: str | None, boost: float = 1.0) -> None:
+    arch["test.relation"].value = (
+        np.eye(len(RELATIONS))[RELATIONS.index(relation)] if relation else 0.0
+    )
+    arch["test.boost"].value = boost
+
+
+def peaks(output: np.ndarray) -> list[tuple[float, float]]:
+    """Table (x, y) of every connected supra-threshold region."""
+    labels, count = ndimage.label(output > 0.5)
+    centres = ndimage.center_of_mass(output, labels, range(1, count + 1))
+    return [tuple(float(v) for v in GRID.to_metres(r, c)) for r, c in centres]
+
+
+def assert_placed(relation: str, place, reference) -> None:
+    offset = np.subtract(place, reference)
+    if relation == "on_top_of":
+        assert np.hypot(*offset) <= GRID.resolution
+        return
+    if relation == "next_to":
+        assert relation_holds(relation, place, reference)
+        return
+    axis = np.array(AXES[relation])
+    assert offset @ axis > 0  # the correct half-plane
+    deviation = math.degrees(math.acos(offset @ axis / np.hypot(*offset)))
+    assert deviation <= 30.0
+
+
+@pytest.mark.parametrize("relation", RELATIONS)
+def test_each_relation_forms_one_peak_where_it_says(relation, fast_backend):
+    arch, relations = scripted(fast_backend)
+    arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
+    arch["test.occupied"].value = disc(REFERENCE, 0.07)  # the plate itself lies there
+    select(arch, relation)
+    arch.run(duration=800.0)
+    found = peaks(arch[relations.outputs["location"].element].output)
+    assert len(found) == 1
+    assert_placed(relation, found[0], REFERENCE)
+    assert arch[relations.outputs["cos"].element].output > 0.9
+
+
+def test_occupied_place_is_skipped(fast_backend):
+    arch, relations = scripted(fast_backend)
+    obstacle = (REFERENCE[0], REFERENCE[1] + PARAMS.preferred_distance)  # just left of it
+    arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
+    arch["test.occupied"].value = disc(REFERENCE, 0.07) + disc(obstacle, 0.035)
+    select(arch, "left_of")
+    arch.run(duration=1000.0)
+    found = peaks(arch[relations.outputs["location"].element].output)
+    assert len(found) == 1
+    assert np.hypot(*np.subtract(found[0], obstacle)) >= 0.06  # not on the cube
+    assert found[0][1] > REFERENCE[1] + 0.05  # still left of the plate
+    assert arch[relations.outputs["cos"].element].output > 0.9
+
+
+@pytest.mark.parametrize("relation, boost", [(None, 1.0), ("left_of", 0.0)])
+def test_no_peak_without_a_relation_or_without_the_boost(relation, boost, fast_backend):
+    arch, relations = scripted(fast_backend)
+    arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
+    select(arch, relation, boost)
+    arch.run(duration=1000.0)
+    assert arch[relations.outputs["location"].element].output.max() < 0.5
+    assert arch[relations.outputs["cos"].element].output < 0.1
+
+
+def test_two_instances_coexist_under_their_prefixes(fast_backend):
+    arch = Architecture(dt=DT, seed=1, backend=fast_backend)
+    for prefix in ("left.", "right."):
+        relations = build_relations(arch, GRID, PARAMS, prefix=prefix)
+        ports = [*relations.inputs.values(), *relations.outputs.values()]
+        assert all(port.element.startswith(prefix) for port in ports)
+    assert all(name.startswith(("left.", "right.")) for name in arch.elements)
+    arch.run(duration=200.0)
+    assert max(float(e.output.max()) for e in arch.elements.values()) < 0.5
+
+
+# -- the full chain with the index memory ----------------------------------------------------
+def test_relational_location_is_written_into_index_memory(fast_backend):
+    """The plate's location is written into slice 1; recalled through the ``relation`` reader
+    it is the reference; the left_of peak's CoS writes that place into slice 2 (the
+    relational object), which keeps it after the boost is gone."""
+    n_o = 4
+    arch = Architecture(dt=DT, seed=2, backend=fast_backend)
+    memory = build_index_memory(arch, GRID, n_o, readers=("relation",))
+    relations = build_relations(arch, GRID, PARAMS)
+    for name, shape in [
+        ("index", (n_o,)),
+        ("location", GRID.shape),
+        ("gate", ()),
+        ("read", (n_o,)),
+        ("relation", (len(RELATIONS),)),
+        ("boost", ()),
+    ]:
+        arch.add(ExternalInput(f"test.{name}", shape))
+    wire(arch, OutputPort("test.index"), memory.inputs["index"])
+    wire(arch, OutputPort("test.location"), memory.inputs["location"])
+    wire(arch, OutputPort("test.gate"), memory.inputs["gate"])
+    wire(arch, OutputPort("test.read"), memory.inputs["read.relation"])
+    wire(arch, OutputPort("test.relation"), relations.inputs["relation"])
+    wire(arch, OutputPort("test.boost"), relations.inputs["boost"])
+    wire(
+        arch,
+        memory.outputs["recall.relation"],
+        relations.inputs["reference"],
+        recall_over_indices(n_o, GRID),
+    )
+    wire(arch, relations.outputs["location"], memory.inputs["location"])
+    wire(arch, relations.outputs["cos"], memory.inputs["gate"])
+    # the search stand-in writes the plate into slice 1
+    rows, cols = np.indices(GRID.shape)
+    r, c = GRID.to_samples(*REFERENCE)
+    arch["test.index"].value = np.eye(n_o)[1]
+    arch["test.location"].value = np.exp(-((rows - r) ** 2 + (cols - c) ** 2) / (2 * 1.5**2))
+    arch["test.gate"].value = 1.0
+    arch.run(duration=400.0)
+    for name in ("index", "location", "gate"):
+        arch[f"test.{name}"].value = 0.0
+    # Place: recall the reference, select left_of, boost; the relational object is index 2
+    arch["test.read"].value = np.eye(n_o)[1]
+    arch["test.index"].value = np.eye(n_o)[2]
+    select(arch, "left_of")
+    cos = arch[relations.outputs["cos"].element]
+    for _ in range(40):
+        arch.run(duration=25.0)
+        if cos.output > 0.5:
+            break
+    assert cos.output > 0.5
+    location = peaks(arch[relations.outputs["location"].element].output)
+    assert len(location) == 1
+    assert_placed("left_of", location[0], REFERENCE)
+    # the match lets the conceptual structure move on: the relation concept goes off
+    arch.run(duration=150.0)
+    select(arch, None, boost=1.0)  # Place is still on
+    arch["test.index"].value = 0.0
+    arch.run(duration=600.0)
+    assert cos.output < 0.1  # the location peak is gone ...
+    stored = arch["index_memory.field"].output
+    written = peaks(stored[2])
+    assert len(written) == 1  # ... but slice 2 holds it
+    assert np.hypot(*np.subtract(written[0], location[0])) <= GRID.resolution
+    reference = peaks(stored[1])
+    assert np.hypot(*np.subtract(reference[0], REFERENCE)) <= GRID.resolution  # untouched
+    assert peaks(stored[0]) == [] and peaks(stored[3]) == []
