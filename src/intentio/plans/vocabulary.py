@@ -3,6 +3,12 @@
 Colours and shapes match the simulated world's palette and object shapes. A relation turns a
 reference object into a location ("left of the green plate"); ``on_top_of`` is the plain
 placement on the object itself, so it needs no location of its own.
+
+Frame of the relations: as the robot sees the table from its base, it looks along +x of the
+table frame. ``left_of`` = +y, ``right_of`` = -y, ``in_front_of`` = -x (toward the robot),
+``behind`` = +x; ``next_to`` = beside the reference on any side, one to two object widths
+away (centre to centre); ``on_top_of`` = on the reference itself. Their templates and the
+geometry that judges a placement live in ``intentio.agent.relations``.
 """
 
 from __future__ import annotations
