@@ -122,13 +122,12 @@ class RelationParameters:
     spot_sigma: float = 0.05
     # offsets covered by the template field (61 x 61 at 1 cm); the cones fall to 0.3 there
     template_radius: float = 0.30
-    # -- template field: input-driven, the selected template (what the transform convolves) --
-    template_tau: float = 20.0
+    # -- input-driven fields: template (the selected template, what the transform convolves),
+    # reference (the recalled reference location) and occupancy --------------------------------
+    input_tau: float = 20.0
     template_resting_level: float = -5.0
     template_gain: float = 8.0  # a template's peak reaches -5 + 8 = +3 (logistic 0.95)
     template_beta: float = 1.0  # logistic steepness: graded, so the best offset stays marked
-    # -- reference field: input-driven copy of the recalled reference location -------------
-    reference_tau: float = 20.0
     reference_gain: float = 6.0  # a recalled peak (output ~1) reaches -5 + 6 = +1
     # -- location field: selective, one peak (MODEL.md 6.2 check: h -5, kernel 6 sigma 3,
     # global -0.05, tau 50) -------------------------------------------------------------------

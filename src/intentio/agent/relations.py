@@ -241,36 +241,21 @@ def build_relations(
     template, reference = prefix + "template", prefix + "reference"
     occupancy, location, cos = prefix + "occupancy", prefix + "location", prefix + "cos"
     sigmoid = AbsSigmoid(beta=p.beta)
-    arch.add(
-        NeuralField(
-            template,
-            sizes=(size, size),
-            tau=p.template_tau,
-            resting_level=p.template_resting_level,
-            sigmoid=ExpSigmoid(beta=p.template_beta),
-            input_noise_gain=0.0,
-        )
+
+    def input_driven(name: str, sizes: tuple[int, ...], **options) -> None:
+        settings = dict(tau=p.input_tau, resting_level=p.resting_level, sigmoid=sigmoid)
+        settings.update(options)
+        arch.add(NeuralField(name, sizes=sizes, input_noise_gain=0.0, **settings))
+
+    input_driven(
+        template,
+        (size, size),
+        resting_level=p.template_resting_level,
+        sigmoid=ExpSigmoid(beta=p.template_beta),
     )
-    arch.add(
-        NeuralField(
-            reference,
-            sizes=grid.shape,
-            tau=p.reference_tau,
-            resting_level=p.resting_level,
-            sigmoid=sigmoid,
-            input_noise_gain=0.0,
-        )
-    )
-    arch.add(
-        NeuralField(
-            occupancy,
-            sizes=grid.shape,
-            tau=p.reference_tau,
-            resting_level=p.resting_level,
-            sigmoid=sigmoid,
-            input_noise_gain=0.0,
-        )
-    )
+    input_driven(reference, grid.shape)
+    input_driven(occupancy, grid.shape)
+    input_driven(cos, (), tau=p.cos_tau)
     arch.add(
         NeuralField(
             location,
@@ -281,11 +266,6 @@ def build_relations(
             lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,) * 2)],
             global_inhibition=p.global_inhibition,
             input_noise_gain=p.noise,
-        )
-    )
-    arch.add(
-        NeuralField(
-            cos, tau=p.cos_tau, resting_level=p.resting_level, sigmoid=sigmoid, input_noise_gain=0
         )
     )
     transform_gain = p.transform_amplitude / _mean_transform_peak(templates, grid, p)
