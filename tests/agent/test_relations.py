@@ -223,7 +223,8 @@ def test_two_instances_coexist_under_their_prefixes(fast_backend):
 def test_relational_location_is_written_into_index_memory(fast_backend):
     """The plate's location is written into slice 1; recalled through the ``relation`` reader
     it is the reference; the left_of peak's CoS writes that place into slice 2 (the
-    relational object), which keeps it after the boost is gone."""
+    relational object), which keeps it when the relation concept goes off (the conceptual
+    structure moves on after the match) and the location peak decays."""
     n_o = 4
     arch = Architecture(dt=DT, seed=2, backend=fast_backend)
     memory = build_index_memory(arch, GRID, n_o, readers=("relation",))
@@ -233,7 +234,7 @@ def test_relational_location_is_written_into_index_memory(fast_backend):
         ("location", GRID.shape),
         ("gate", ()),
         ("read", (n_o,)),
-        ("relation", (len(RELATIONS),)),
+        ("production", (len(object_concepts()),)),
         ("boost", ()),
     ]:
         arch.add(ExternalInput(f"test.{name}", shape))
@@ -241,7 +242,8 @@ def test_relational_location_is_written_into_index_memory(fast_backend):
     wire(arch, OutputPort("test.location"), memory.inputs["location"])
     wire(arch, OutputPort("test.gate"), memory.inputs["gate"])
     wire(arch, OutputPort("test.read"), memory.inputs["read.relation"])
-    wire(arch, OutputPort("test.relation"), relations.inputs["relation"])
+    # as the conceptual structure's object production will be wired
+    wire(arch, OutputPort("test.production"), relations.inputs["relation"], relation_selection())
     wire(arch, OutputPort("test.boost"), relations.inputs["boost"])
     wire(
         arch,
@@ -263,7 +265,10 @@ def test_relational_location_is_written_into_index_memory(fast_backend):
     # Place: recall the reference, select left_of, boost; the relational object is index 2
     arch["test.read"].value = np.eye(n_o)[1]
     arch["test.index"].value = np.eye(n_o)[2]
-    select(arch, "left_of")
+    production = np.zeros(len(object_concepts()))
+    production[[object_concepts().index(c) for c in ("green", "plate", "left_of")]] = 1.0
+    arch["test.production"].value = production
+    arch["test.boost"].value = 1.0
     cos = arch[relations.outputs["cos"].element]
     for _ in range(40):
         arch.run(duration=25.0)
@@ -275,7 +280,7 @@ def test_relational_location_is_written_into_index_memory(fast_backend):
     assert_placed("left_of", location[0], REFERENCE)
     # the match lets the conceptual structure move on: the relation concept goes off
     arch.run(duration=150.0)
-    select(arch, None, boost=1.0)  # Place is still on
+    arch["test.production"].value = 0.0  # Place is still on
     arch["test.index"].value = 0.0
     arch.run(duration=600.0)
     assert cos.output < 0.1  # the location peak is gone ...
