@@ -291,3 +291,10 @@ def test_relational_location_is_written_into_index_memory(fast_backend):
     reference = peaks(stored[1])
     assert np.hypot(*np.subtract(reference[0], REFERENCE)) <= GRID.resolution  # untouched
     assert peaks(stored[0]) == [] and peaks(stored[3]) == []
+
+
+def test_parameters_refuse_a_transform_that_fires_without_the_boost():
+    with pytest.raises(ValueError, match="below threshold"):
+        RelationParameters(transform_amplitude=5.5)
+    with pytest.raises(ValueError, match="object widths"):
+        RelationParameters(preferred_distance=0.3)
