@@ -2,8 +2,8 @@
 
 Run: ``python benchmarks/relations.py [--steps N]``. Builds the sub-network on the table grid
 of the Figure-1 scene (60 x 50 samples of 1 cm) with scripted inputs (reference recalled,
-left_of selected, Place boost on, two objects on the table) and prints the wall time per step
-and per simulated second (dt 5 and 10 ms) for both backends. One thread, float64.
+left_of selected, Place boost on, two objects on the table) and prints the wall and CPU time
+per step and per simulated second (dt 5 and 10 ms) for both backends. One thread, float64.
 """
 
 from __future__ import annotations
@@ -48,15 +48,18 @@ def scripted(backend: str, dt: float) -> tuple[Architecture, int]:
     return arch, neurons
 
 
-def per_step(arch: Architecture, steps: int, repeats: int = 5) -> float:
-    """Median seconds per step (after a warm-up that compiles and forms the peak)."""
+def per_step(arch: Architecture, steps: int, repeats: int = 5) -> tuple[float, float]:
+    """Median wall and CPU seconds per step (after a warm-up that compiles and forms the
+    peak). CPU time is the better estimate on a shared machine: it leaves out the time slices
+    other processes take."""
     arch.run(steps=100)
-    times = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         arch.run(steps=steps)
-        times.append((time.perf_counter() - start) / steps)
-    return statistics.median(times)
+        wall.append((time.perf_counter() - start) / steps)
+        cpu.append((time.process_time() - start_cpu) / steps)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def main() -> None:
@@ -65,14 +68,17 @@ def main() -> None:
     args = parser.parse_args()
     backends = ["numpy"] + (["numba"] if numba_available() else [])
     print("## Spatial relations sub-network (60 x 50 table grid, 61 x 61 templates)\n")
-    print("| backend | neurons | µs / step | ms / simulated s (dt 5) | ms / simulated s (dt 10) |")
-    print("|---|---:|---:|---:|---:|")
+    print(
+        "| backend | neurons | wall µs / step | CPU µs / step | CPU ms / simulated s (dt 5) "
+        "| CPU ms / simulated s (dt 10) |"
+    )
+    print("|---|---:|---:|---:|---:|---:|")
     for backend in backends:
         arch, neurons = scripted(backend, dt=5.0)
-        seconds = per_step(arch, args.steps)
+        wall, cpu = per_step(arch, args.steps)
         print(
-            f"| {backend} | {neurons} | {seconds * 1e6:.0f} | {seconds * 200 * 1e3:.1f} | "
-            f"{seconds * 100 * 1e3:.1f} |"
+            f"| {backend} | {neurons} | {wall * 1e6:.0f} | {cpu * 1e6:.0f} | "
+            f"{cpu * 200 * 1e3:.0f} | {cpu * 100 * 1e3:.0f} |"
         )
 
 

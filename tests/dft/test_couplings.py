@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.signal
 
 from intentio.dft import (
     Architecture,
@@ -99,6 +100,20 @@ def test_field_convolution_with_another_elements_output():
         (9, 8), (13, 11), FieldConvolution("k", mode="full", flip=True), extra=[("k", (5, 4), k)]
     )
     np.testing.assert_allclose(got, full_convolution(x, k[::-1, ::-1]), atol=1e-12)
+
+
+def test_field_convolution_same_with_a_kernel_wider_than_the_input():
+    """'same' pads only as far as the crop needs (a coordinate transform's template is wider
+    than the table field); odd and even kernels, flipped or not."""
+    for kshape, flip in (((11, 13), False), ((12, 10), True)):
+        k = RNG.standard_normal(kshape)
+        x, got = transmitted(
+            (9, 7), (9, 7), FieldConvolution("k", flip=flip), extra=[("k", kshape, k)]
+        )
+        kernel = k[::-1, ::-1] if flip else k
+        a0, a1 = kshape[0] // 2, kshape[1] // 2
+        expected = scipy.signal.convolve(x, kernel, mode="full")[a0 : a0 + 9, a1 : a1 + 7]
+        np.testing.assert_allclose(got, expected, atol=1e-12)
 
 
 def test_field_convolution_cyclic_same():

@@ -250,6 +250,11 @@ class FieldConvolution(_ReadsElement):
         anchors = tuple(m // 2 for m in kshape)
         if self.border == "cyclic":
             lengths = input_shape
+        elif self.mode == "same":  # the shortest padding whose wrap-around misses the crop
+            lengths = tuple(
+                scipy.fft.next_fast_len(n + max(a, m - 1 - a), real=True)
+                for n, m, a in zip(input_shape, kshape, anchors)
+            )
         else:
             lengths = tuple(
                 scipy.fft.next_fast_len(n + m - 1, real=True) for n, m in zip(input_shape, kshape)
