@@ -198,10 +198,16 @@ def test_occupied_place_is_skipped(fast_backend):
     assert arch[relations.outputs["cos"].element].output > 0.9
 
 
-@pytest.mark.parametrize("relation, boost", [(None, 1.0), ("left_of", 0.0)])
-def test_no_peak_without_a_relation_or_without_the_boost(relation, boost, fast_backend):
+@pytest.mark.parametrize(
+    "relation, boost, reference",
+    [(None, 1.0, True), ("left_of", 0.0, True), ("left_of", 1.0, False)],
+    ids=["no relation", "no boost", "no reference"],
+)
+def test_no_peak_without_relation_boost_and_reference(relation, boost, reference, fast_backend):
     arch, relations = scripted(fast_backend)
-    arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
+    if reference:
+        arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
+    arch["test.occupied"].value = disc((0.2, -0.12), 0.035)
     select(arch, relation, boost)
     arch.run(duration=1000.0)
     assert arch[relations.outputs["location"].element].output.max() < 0.5
