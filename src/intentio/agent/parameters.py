@@ -129,14 +129,14 @@ class RelationParameters:
     template_gain: float = 8.0  # a template's peak reaches -5 + 8 = +3 (logistic 0.95)
     template_beta: float = 1.0  # logistic steepness: graded, so the best offset stays marked
     reference_gain: float = 6.0  # a recalled peak (output ~1) reaches -5 + 6 = +1
-    # -- location field: selective, one peak (MODEL.md 6.2 check: h -5, kernel 6 sigma 3,
-    # global -0.05, tau 50) -------------------------------------------------------------------
+    # -- location field: selective, one peak (MODEL.md 6.2 check: h -5, kernel 6 sigma 3
+    # samples, global -0.05, tau 50) -----------------------------------------------------
     resting_level: float = -5.0
     tau: float = 50.0
     beta: float = 100.0
     noise: float = 1.0  # breaks the symmetry of next_to's ring
     excitation: float = 6.0
-    excitation_sigma: float = 3.0  # samples
+    excitation_sigma: float = 0.03  # m (3 samples of the 1 cm grid)
     global_inhibition: float = -0.05
     # the transform's peak for a recalled reference peak of `reference_radius`: below threshold
     # alone; the Place boost (3.5) lifts it to +3 so only an intended placement forms a peak

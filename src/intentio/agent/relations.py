@@ -263,7 +263,9 @@ def build_relations(
             tau=p.tau,
             resting_level=p.resting_level,
             sigmoid=sigmoid,
-            lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,) * 2)],
+            lateral_kernels=[
+                GaussKernel(p.excitation, sigmas=(p.excitation_sigma / grid.resolution,) * 2)
+            ],
             global_inhibition=p.global_inhibition,
             input_noise_gain=p.noise,
         )
