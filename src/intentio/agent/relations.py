@@ -21,12 +21,15 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
 ``reference`` (rows x cols, input-driven)
     The reference object's location (input ``reference``: index memory's ``recall.relation``
     contracted with ``recall_over_indices``).
+``occupancy`` (rows x cols, input-driven)
+    The footprints of the objects on the table (input ``occupied``, ~1 over each object) less
+    the reference's own place, so ``on_top_of`` is not blocked by the object it names.
 ``location`` (rows x cols, selective: local excitation, global inhibition)
     reference * template (``FieldConvolution``, the neural coordinate transform: the template
-    moved to the reference, "the region left of the plate"), minus the blurred footprints of
-    occupied places (input ``occupied``; the reference's own footprint is given back, so
-    ``on_top_of`` is not blocked by the reference it names), plus the Place boost (input
-    ``boost``, 0-D). The transform alone stays below threshold; with the boost one peak forms.
+    moved to the reference, "the region left of the plate"), minus the blurred occupancy (the
+    placed object's centre keeps its radius away from other objects), plus the Place boost
+    (input ``boost``, 0-D). The transform alone stays below threshold; with the boost one
+    peak forms.
 ``cos`` (node)
     On while ``location`` holds a peak. Meant to gate the index-memory write of the
     relational object (``gate`` = cos, ``location`` = location, ``index`` = its object index)
