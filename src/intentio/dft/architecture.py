@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .budget import check_architecture
 from .couplings import Coupling
 from .element import Element
 from .errors import (
@@ -22,6 +23,7 @@ from .errors import (
     UnknownElementError,
     WiringError,
 )
+from .guards import DIVERGENCE_CHECK_STEPS, check_seed, check_states, warn_unstable, whole_steps
 from .parameters import Parametrised, modification_stamp
 
 if TYPE_CHECKING:
@@ -72,13 +74,15 @@ class Architecture:
         dtype=np.float64,
         backend: str | None = None,
         blas_threads: int | None = 1,
+        memory_limit: float | None = None,
     ) -> None:
-        if not dt > 0:
-            raise ParameterError(f"Architecture: dt must be > 0 ms, got {dt}")
+        if not (isinstance(dt, (int, float, np.number)) and math.isfinite(dt) and dt > 0):
+            raise ParameterError(f"Architecture: dt must be a finite number > 0 ms, got {dt!r}")
         self.dtype = np.dtype(dtype)
         self.backend = DEFAULT_BACKEND if backend is None else backend
         self._dt = float(dt)
-        self.seed = seed
+        self.seed = check_seed(seed)
+        self.memory_limit = memory_limit  # bytes; None: see intentio.dft.budget
         self.blas_threads = blas_threads
         self._elements: dict[str, Element] = {}
         self.metadata: dict[str, object] = {}  # free-form facts, e.g. where a file came from
@@ -92,6 +96,7 @@ class Architecture:
         self._time_base = 0.0
         self._step_base = 0
         self.step_count = 0
+        self._checked_step = 0  # step_count at the last divergence check
 
     # -- building --------------------------------------------------------------------------
     def add(self, element: Element) -> Element:
@@ -233,8 +238,8 @@ class Architecture:
 
     @dt.setter
     def dt(self, value: float) -> None:
-        if not value > 0:
-            raise ParameterError(f"Architecture: dt must be > 0 ms, got {value}")
+        if not (isinstance(value, (int, float, np.number)) and math.isfinite(value) and value > 0):
+            raise ParameterError(f"Architecture: dt must be a finite number > 0 ms, got {value!r}")
         self._rebase_time()
         self._dt = float(value)
         self._structure_changed = True
@@ -278,6 +283,8 @@ class Architecture:
         for connection in self._connections:
             self._check_shapes(connection)
         self._warn_unconnected()
+        warn_unstable(self)
+        check_architecture(self, self.memory_limit)
         _limit_threads(self.blas_threads)
         if self.backend == "numba":
             from .numba_stepper import NumbaStepper
@@ -306,23 +313,27 @@ class Architecture:
                 )
 
     def run(self, steps: int | None = None, duration: float | None = None) -> Architecture:
-        """Advance by ``steps`` Euler steps or by ``duration`` ms, from the current state."""
-        if (steps is None) == (duration is None):
-            raise ParameterError("run() needs exactly one of steps=... or duration=... (ms)")
-        if duration is not None:
-            exact = duration / self._dt
-            steps = round(exact)
-            if not math.isclose(exact, steps, rel_tol=0, abs_tol=1e-9) or steps < 0:
-                raise ParameterError(
-                    f"run(duration={duration}) is not a whole number of "
-                    f"steps of dt={self._dt} ms; use a multiple of dt"
-                )
-        if int(steps) != steps or steps < 0:
-            raise ParameterError(f"run(steps={steps}): steps must be a non-negative integer")
+        """Advance by ``steps`` Euler steps or by ``duration`` ms, from the current state.
+
+        Raises :class:`DivergenceError` when a state became non-finite or exploded; states are
+        checked every :data:`DIVERGENCE_CHECK_STEPS` steps (and at the end of a run).
+        """
+        steps = whole_steps(steps, duration, self._dt)
         if self.needs_compile():
             self.compile()
-        self._stepper.run(int(steps))
+        while steps > 0:
+            chunk = min(steps, DIVERGENCE_CHECK_STEPS)
+            self._stepper.run(chunk)
+            steps -= chunk
+            if self.step_count - self._checked_step >= DIVERGENCE_CHECK_STEPS or steps == 0:
+                self.check_divergence()
         return self
+
+    def check_divergence(self) -> None:
+        """Raise :class:`DivergenceError` naming the elements whose state is non-finite or
+        beyond ``DIVERGENCE_BOUND`` (``run`` does this; call it after stepping by hand)."""
+        since, self._checked_step = self._checked_step, self.step_count
+        check_states(self, since)
 
     def reset(self) -> None:
         """Return every element to its initial state, time to 0 and the generator to its seed."""
@@ -332,7 +343,7 @@ class Architecture:
             if hasattr(element, "_output") and element.kind == "field":
                 element.sigmoid.apply(element._activation, out=element._output)
         self.rng = np.random.Generator(np.random.SFC64(self.seed))
-        self.step_count = self._step_base = 0
+        self.step_count = self._step_base = self._checked_step = 0
         self._time_base = 0.0
         for recorder in self._recorders:
             recorder.clear()

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .budget import check_allocation
 from .errors import ParameterError
 from .parameters import Parametrised
 
@@ -35,6 +36,7 @@ def normalise_sizes(sizes: Sequence[int] | int | None, owner: str) -> tuple[int,
         raise ParameterError(
             f"{owner}: {len(out)} dimensions requested; the engine supports 0 to {MAX_DIMENSIONS}"
         )
+    check_allocation(owner, out, arrays=2)  # before the constructor allocates u and f(u)
     return out
 
 

@@ -40,3 +40,17 @@ class WiringError(DFTError, ValueError):
 
 class UnconnectedSourceWarning(UserWarning):
     """A source element feeds nothing: it has no effect on the dynamics."""
+
+
+class MemoryLimitError(DFTError, MemoryError):
+    """An architecture would need more memory than the limit allows (see
+    :func:`intentio.dft.budget.memory_limit`)."""
+
+
+class DivergenceError(DFTError, ArithmeticError):
+    """A state became non-finite or exploded during a run (usually dt too large for a tau)."""
+
+
+class UnstableTimeStepWarning(UserWarning):
+    """The Euler step is larger than an element's time scale: the dynamics will oscillate or
+    diverge."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -59,12 +60,20 @@ class Recorder:
         if quantity not in QUANTITIES:
             raise ParameterError(f"Recorder: quantity must be one of {QUANTITIES}")
         self.architecture = architecture
-        self.names = [e if isinstance(e, str) else e.name for e in elements]
+        # each element once: a name given twice would be recorded twice under one time axis
+        self.names = list(dict.fromkeys(e if isinstance(e, str) else e.name for e in elements))
         for name in self.names:
             architecture[name]  # raises UnknownElementError with suggestions
         if interval is None:
             self.every = 1
         else:
+            if isinstance(interval, bool) or not isinstance(interval, (int, float, np.number)):
+                raise ParameterError(f"Recorder: interval must be a number of ms, got {interval!r}")
+            if not math.isfinite(interval):
+                raise ParameterError(
+                    f"Recorder: interval {interval} ms is not finite; give a positive "
+                    f"multiple of dt = {architecture.dt} ms"
+                )
             ratio = interval / architecture.dt
             self.every = round(ratio)
             if self.every < 1 or abs(ratio - self.every) > 1e-9:

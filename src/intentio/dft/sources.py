@@ -121,6 +121,7 @@ class TimedBoost(Source):
     """A homogeneous ``strength`` during ``start <= t < end`` (ms); 0-D, added everywhere."""
 
     parameters = ("strength", "start", "end")
+    unbounded = ("start", "end")  # a boost may have been on forever, or never end
     time_dependent = True
 
     def __init__(
