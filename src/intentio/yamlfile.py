@@ -1,12 +1,23 @@
 """YAML text to Python data, remembering the line of every key (for error messages that
-point into the file) and refusing duplicate keys (which PyYAML would silently overwrite)."""
+point into the file) and refusing duplicate keys (which PyYAML would silently overwrite).
+
+Input is bounded before it costs time or memory: files larger than :data:`MAX_BYTES`, data
+that expands (through YAML aliases) to more than :data:`MAX_VALUES` values, and nesting deeper
+than :data:`MAX_DEPTH` are refused with a message, never parsed for minutes.
+"""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import yaml
+
+MAX_BYTES = 1_000_000  # plan and scene files are a few kB; a megabyte is no hand-written file
+MAX_VALUES = 100_000  # values after alias expansion (a 331-byte alias bomb expands to 10^9)
+MAX_DEPTH = 50  # nesting of lists and mappings (plans and scenes need 4)
 
 
 class YamlError(ValueError):
@@ -21,20 +32,70 @@ def _scalar(node: yaml.Node) -> Any:
     return yaml.SafeLoader("").construct_object(node)
 
 
+def read_text_file(path: str | os.PathLike, max_bytes: int = MAX_BYTES) -> str:
+    """The UTF-8 text of a small file; :class:`YamlError` (key ``file``) for a file that is
+    missing, too large or not text."""
+    path = Path(path)
+    try:
+        size = path.stat().st_size
+        if path.is_dir():
+            raise YamlError(None, "file", "is a directory; give a YAML file")
+        if size > max_bytes:
+            raise YamlError(
+                None,
+                "file",
+                f"is {size:,} bytes; files of more than {max_bytes:,} bytes are refused "
+                "(plans and scenes are a few kB)",
+            )
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise YamlError(None, "file", f"cannot read it ({exc.strerror or exc})") from None
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise YamlError(
+            None,
+            "file",
+            f"is not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start}); save "
+            "it as UTF-8",
+        ) from None
+
+
 def parse_yaml(text: str) -> tuple[Any, Callable[..., int | None]]:
     """``(data, line)``: ``line(*path)`` gives the line of the deepest known part of a key
     path such as ``line("actions", "A1", "target")`` (list items by index)."""
+    if len(text) > MAX_BYTES:
+        raise YamlError(
+            None, "yaml", f"the text has {len(text):,} characters; at most {MAX_BYTES:,}"
+        )
     try:
-        root = yaml.compose(text)
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc)
         raise YamlError(
             mark.line + 1 if mark else None, "yaml", f"not valid YAML ({problem})"
         ) from None
+    except RecursionError:
+        raise YamlError(None, "yaml", "nested too deeply to be a plan or scene") from None
     lines: dict[tuple, int] = {}
+    budget = [MAX_VALUES]
 
     def convert(node: yaml.Node, path: tuple) -> Any:
+        budget[0] -= 1
+        if budget[0] < 0:
+            raise YamlError(
+                node.start_mark.line + 1,
+                ".".join(map(str, path)) or "yaml",
+                f"the data expands to more than {MAX_VALUES:,} values (through aliases "
+                "'*name'?); write it out plainly",
+            )
+        if len(path) > MAX_DEPTH:
+            raise YamlError(
+                node.start_mark.line + 1,
+                ".".join(map(str, path[:3])) + "...",
+                f"nested more than {MAX_DEPTH} levels deep (a recursive alias?)",
+            )
         lines.setdefault(path, node.start_mark.line + 1)
         if isinstance(node, yaml.MappingNode):
             out: dict = {}
@@ -51,7 +112,14 @@ def parse_yaml(text: str) -> tuple[Any, Callable[..., int | None]]:
             return out
         if isinstance(node, yaml.SequenceNode):
             return [convert(v, (*path, i)) for i, v in enumerate(node.value)]
-        return _scalar(node)
+        try:
+            return _scalar(node)
+        except yaml.YAMLError as exc:  # e.g. an unknown tag such as !!python/object
+            raise YamlError(
+                node.start_mark.line + 1,
+                ".".join(map(str, path)) or "yaml",
+                f"not a plain value ({getattr(exc, 'problem', None) or exc})",
+            ) from None
 
     data = None if root is None else convert(root, ())
 

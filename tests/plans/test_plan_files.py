@@ -167,7 +167,7 @@ def test_cli_rehearse_json():
 
     result = runner.invoke(app, ["plan", "rehearse", str(FIG1), "--seeds", "2", "--json"])
     assert result.exit_code == 0, result.output
-    records = json.loads(result.output)
+    records = json.loads(result.stdout)
     assert [r["seed"] for r in records] == [0, 1]
     for r in records:
         assert r["complete"] and sorted(r["order"]) == ["A1", "A2", "A3", "A4"]
@@ -182,8 +182,8 @@ def test_cli_rehearse_reports_an_incomplete_run():
     result = runner.invoke(
         app, ["plan", "rehearse", str(FIG1), "--seeds", "1", "--json", "--time-limit", "500"]
     )
-    assert result.exit_code == 0, result.output
-    (record,) = json.loads(result.output)
+    assert result.exit_code == 1, result.output  # an incomplete run is a failure
+    (record,) = json.loads(result.stdout)
     assert not record["complete"] and record["order"] == []
     assert len(record["active_actions"]) == 1 and record["active_actions"][0] in ("A1", "A3")
     assert len(record["searched_objects"]) == 1, result.output

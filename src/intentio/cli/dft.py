@@ -7,20 +7,31 @@ from pathlib import Path
 import typer
 
 from .apps import console, dft_app
-from .common import count_peaks, fail, file_name, load_cedar_file
+from .common import (
+    count_peaks,
+    file_name,
+    finite,
+    load_cedar_file,
+    names_list,
+    output_directory,
+    output_file,
+)
 
 
 @dft_app.command("demo")
 def dft_demo(
     out: Path = typer.Option(Path("intentio-demo.png"), help="PNG to write."),
-    seed: int = typer.Option(0, help="Seed of the noise."),
-    duration: float = typer.Option(1000.0, help="Simulated ms (inputs off at half)."),
+    seed: int = typer.Option(0, min=0, help="Seed of the noise."),
+    duration: float = typer.Option(
+        1000.0, callback=finite(0.0, strict=True), help="Simulated ms (inputs off at half)."
+    ),
 ) -> None:
     """Run a selection field and a working-memory field and plot them to a PNG."""
     from intentio.dft import Recorder
     from intentio.dft.demos import demo_architecture, remove_stimuli
     from intentio.viz import plot_recording
 
+    output_file(out, ".png")
     arch = demo_architecture(seed)
     recorder = Recorder(arch, ["selection", "memory"], interval=5.0)
     half = round(duration / 2 / arch.dt) * arch.dt
@@ -65,27 +76,26 @@ def dft_info(file: Path = typer.Argument(..., help="A cedar architecture (.json)
 @dft_app.command("run")
 def dft_run(
     file: Path = typer.Argument(..., help="A cedar architecture (.json)."),
-    steps: int = typer.Option(..., "--steps", help="Euler steps to run."),
-    seed: int = typer.Option(0, help="Seed of the noise."),
+    steps: int = typer.Option(..., "--steps", min=1, help="Euler steps to run."),
+    seed: int = typer.Option(0, min=0, help="Seed of the noise."),
     record: str = typer.Option("", help="Comma-separated element names (default: all fields)."),
     out: Path = typer.Option(Path("dft-run"), help="Output directory."),
     plot: bool = typer.Option(False, "--plot", help="Write a PNG per recorded element."),
-    interval: float = typer.Option(0.0, help="Recording interval in ms (default: ~200 frames)."),
+    interval: float = typer.Option(
+        0.0, callback=finite(0.0), help="Recording interval in ms (default: ~200 frames)."
+    ),
+    force: bool = typer.Option(False, "--force", help="Replace a previous run in OUT."),
 ) -> None:
     """Run a cedar file; save the HDF5 recording (and plots) to OUT."""
     from rich.progress import Progress
 
-    from intentio.dft import ParameterError, Recorder, UnknownElementError
+    from intentio.dft import Recorder
 
+    output_directory(out, force, "recording.h5")
     arch = load_cedar_file(file, unknown="error", seed=seed)
-    names = [n.strip() for n in record.split(",") if n.strip()] or [
-        e.name for e in arch if e.has_state
-    ]
+    names = names_list(record) or [e.name for e in arch if e.has_state]
     every = interval or max(arch.dt, round(steps / 200) * arch.dt)
-    try:
-        recorder = Recorder(arch, names, interval=every)
-    except (UnknownElementError, ParameterError) as exc:
-        fail(str(exc))
+    recorder = Recorder(arch, names, interval=every)
     chunk = max(1, steps // 100)
     with Progress(console=console, transient=True) as progress:
         task = progress.add_task("simulating", total=steps)

@@ -7,16 +7,13 @@ from pathlib import Path
 import typer
 
 from .apps import console, world_app
-from .common import fail
+from .common import fail, output_file
 
 
 def _load_world(scene: Path, seed: int = 0):
-    from intentio.world import SceneError, World
+    from intentio.world import World
 
-    try:
-        return World.from_scene(scene, seed=seed)
-    except SceneError as exc:
-        fail(str(exc))
+    return World.from_scene(scene, seed=seed)
 
 
 @world_app.command("show")
@@ -27,6 +24,7 @@ def world_show(
     """Camera view, depth image and an overview of a scene, side by side."""
     from intentio.viz.world import plot_world_views
 
+    output_file(out, ".png")
     world = _load_world(scene)
     world.step(400)
     path = plot_world_views(world.observe(), world.render_overview(), out)
@@ -36,7 +34,7 @@ def world_show(
 @world_app.command("demo")
 def world_demo(
     scene: Path = typer.Argument(..., help="A scene (.yaml)."),
-    seed: int = typer.Option(0, help="Seed."),
+    seed: int = typer.Option(0, min=0, help="Seed."),
 ) -> None:
     """Scripted pick-and-place from ground truth: the first objects of the scene are put on
     its plates, one per plate (a check of the world, not of the agent)."""

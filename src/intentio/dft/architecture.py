@@ -23,7 +23,14 @@ from .errors import (
     UnknownElementError,
     WiringError,
 )
-from .guards import DIVERGENCE_CHECK_STEPS, check_seed, check_states, warn_unstable, whole_steps
+from .guards import (
+    DIVERGENCE_CHECK_MIN_RUN,
+    DIVERGENCE_CHECK_STEPS,
+    check_seed,
+    check_states,
+    warn_unstable,
+    whole_steps,
+)
 from .parameters import Parametrised, modification_stamp
 
 if TYPE_CHECKING:
@@ -316,16 +323,19 @@ class Architecture:
         """Advance by ``steps`` Euler steps or by ``duration`` ms, from the current state.
 
         Raises :class:`DivergenceError` when a state became non-finite or exploded; states are
-        checked every :data:`DIVERGENCE_CHECK_STEPS` steps (and at the end of a run).
+        checked every ``DIVERGENCE_CHECK_STEPS`` steps and at the end of a run of at least
+        ``DIVERGENCE_CHECK_MIN_RUN`` steps (so a host loop of ``run(steps=1)`` stays cheap).
         """
         steps = whole_steps(steps, duration, self._dt)
         if self.needs_compile():
             self.compile()
+        long_run = steps >= DIVERGENCE_CHECK_MIN_RUN
         while steps > 0:
             chunk = min(steps, DIVERGENCE_CHECK_STEPS)
             self._stepper.run(chunk)
             steps -= chunk
-            if self.step_count - self._checked_step >= DIVERGENCE_CHECK_STEPS or steps == 0:
+            unchecked = self.step_count - self._checked_step
+            if unchecked >= DIVERGENCE_CHECK_STEPS or (steps == 0 and long_run):
                 self.check_divergence()
         return self
 

@@ -13,6 +13,7 @@ from .errors import DivergenceError, ParameterError, UnstableTimeStepWarning
 # States are checked for divergence once per this many steps (a reduction over every state,
 # about as cheap as one step, so it costs ~0.1 % of a run); a long run() goes in such chunks.
 DIVERGENCE_CHECK_STEPS = 1000
+DIVERGENCE_CHECK_MIN_RUN = 100  # a run() of at least this many steps is checked at its end
 DIVERGENCE_BOUND = 1e6  # |u| beyond this is an explosion, not a dynamics of a field
 TIME_SCALES = ("tau", "tau_build", "tau_decay")  # parameters the Euler step must not exceed
 

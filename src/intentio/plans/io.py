@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 from pydantic import ValidationError
 
-from ..yamlfile import YamlError, parse_yaml
+from ..yamlfile import YamlError, parse_yaml, read_text_file
 from .models import ActionSpec, ObjectSpec, Plan, RawPlan
 from .vocabulary import ACTIONS, COLOURS, PLACE_ON_OBJECT, RELATIONS, SHAPES
 
@@ -196,12 +195,20 @@ def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: in
 
 
 def _check_cycles(actions: dict[str, ActionSpec], source: str, lines) -> None:
+    """Refuse a cycle of 'after' relations (iteratively: a chain of thousands of actions must
+    not exhaust Python's recursion limit)."""
     state: dict[str, int] = {}  # 1 = on the current path, 2 = finished
-
-    def visit(name: str, path: list[str]) -> None:
-        state[name] = 1
-        for p in actions[name].after:
-            if state.get(p) == 1:
+    for root in actions:
+        if root in state:
+            continue
+        state[root] = 1
+        path, pending = [root], [iter(actions[root].after)]
+        while pending:
+            p = next(pending[-1], None)
+            if p is None:
+                state[path.pop()] = 2
+                pending.pop()
+            elif state.get(p) == 1:
                 cycle = path[path.index(p) :] + [p]
                 raise PlanError(
                     source,
@@ -211,13 +218,10 @@ def _check_cycles(actions: dict[str, ActionSpec], source: str, lines) -> None:
                     + " -> ".join(reversed(cycle))
                     + "; a plan must be acyclic",
                 )
-            if state.get(p) is None:
-                visit(p, [*path, p])
-        state[name] = 2
-
-    for name in actions:
-        if name not in state:
-            visit(name, [name])
+            elif p not in state:
+                state[p] = 1
+                path.append(p)
+                pending.append(iter(actions[p].after))
 
 
 def load_plan(
@@ -226,9 +230,8 @@ def load_plan(
     max_objects: int = DEFAULT_MAX_OBJECTS,
 ) -> Plan:
     """Read and validate a plan file."""
-    path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise PlanError(str(path), None, "file", f"cannot read it ({exc.strerror})") from None
+        text = read_text_file(path)
+    except YamlError as exc:
+        raise PlanError(str(path), exc.line, exc.key, exc.message) from None
     return parse_plan_text(text, str(path), max_actions, max_objects)

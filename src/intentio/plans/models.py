@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from functools import cache
 
 from pydantic import BaseModel, ConfigDict
+
+ORDER_COUNT_LIMIT = 10_000  # orders are counted up to this; beyond it only "more than" is said
 
 
 class RawAction(BaseModel):
@@ -96,39 +97,76 @@ class Plan:
             seen.add(a)
         return True
 
-    def count_orders(self) -> int:
-        """How many orders (linear extensions) the plan allows."""
+    def count_orders(self, limit: int = ORDER_COUNT_LIMIT) -> int:
+        """How many orders (linear extensions) the plan allows, counted up to ``limit``:
+        ``limit + 1`` means "more than ``limit``" (the exact number grows like n! for
+        independent actions and takes exponential time to find)."""
         names = list(self.actions)
-        preds = [frozenset(names.index(p) for p in self.predecessors(a)) for a in names]
-
-        @cache
-        def count(done: frozenset) -> int:
-            if len(done) == len(names):
-                return 1
-            return sum(
-                count(done | {i}) for i in range(len(names)) if i not in done and preds[i] <= done
-            )
-
-        return count(frozenset())
+        index = {a: i for i, a in enumerate(names)}
+        needs = [sum(1 << index[p] for p in self.predecessors(a)) for a in names]
+        followers: list[list[int]] = [[] for _ in names]
+        for i, a in enumerate(names):
+            for p in self.predecessors(a):
+                followers[index[p]].append(i)
+        full, cap = (1 << len(names)) - 1, limit + 1
+        known: dict[int, int] = {full: 1}
+        # depth-first over sets of done actions (bit masks), without recursion; each frame is
+        # [done, actions now possible, next of them to try, orders counted so far]
+        start = tuple(i for i, n in enumerate(needs) if n == 0)
+        stack = [[0, start, 0, 0]]
+        while stack:
+            frame = stack[-1]
+            done, possible, k, total = frame
+            if k == len(possible) or total >= cap:
+                known[done] = min(total, cap)
+                stack.pop()
+                if stack:
+                    stack[-1][3] += known[done]
+                continue
+            frame[2] = k + 1
+            i = possible[k]
+            after = done | (1 << i)
+            if after in known:
+                frame[3] += known[after]
+                continue
+            now = [j for j in possible if j != i]
+            now += [j for j in followers[i] if needs[j] & ~after == 0]
+            stack.append([after, tuple(now), 0, 0])
+        return min(known[0], cap)
 
     def orders(self, limit: int = 1000) -> Iterator[list[str]]:
-        """The allowed orders, at most ``limit`` of them."""
+        """The allowed orders, at most ``limit`` of them (depth-first, without recursion)."""
         names = list(self.actions)
+        missing = {a: len(set(self.predecessors(a))) for a in names}
+        followers: dict[str, list[str]] = {a: [] for a in names}
+        for a in names:
+            for p in set(self.predecessors(a)):
+                followers[p].append(a)
+        prefix: list[str] = []
+        # per position of the prefix: the actions then possible and the next one to try
+        levels = [[tuple(a for a in names if missing[a] == 0), 0]]
         produced = 0
-
-        def extend(prefix: list[str]) -> Iterator[list[str]]:
-            nonlocal produced
-            if produced >= limit:
-                return
+        while levels and produced < limit:
+            level = levels[-1]
+            possible, k = level
+            if prefix and len(prefix) == len(levels):  # back from the level above: undo
+                for f in followers[prefix.pop()]:
+                    missing[f] += 1
+            if k == len(possible):
+                levels.pop()
+                continue
+            level[1] = k + 1
+            a = possible[k]
+            prefix.append(a)
+            ready = []
+            for f in followers[a]:
+                missing[f] -= 1
+                if missing[f] == 0:
+                    ready.append(f)
             if len(prefix) == len(names):
                 produced += 1
                 yield list(prefix)
-                return
-            for a in names:
-                if a not in prefix and all(p in prefix for p in self.predecessors(a)):
-                    yield from extend([*prefix, a])
-
-        yield from extend([])
+            levels.append([tuple(b for b in possible if b != a) + tuple(ready), 0])
 
     # -- words --------------------------------------------------------------------------------
     def describe_object(self, name: str) -> str:

@@ -4,15 +4,31 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
+from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ..yamlfile import YamlError, parse_yaml
+from ..yamlfile import YamlError, parse_yaml, read_text_file
 from .palette import COLOURS, DEFAULT_SIZES, SHAPES
 
 ARM_BASE = (-0.42, 0.0)  # where the arm stands, in table coordinates (m)
 ARM_REACH = 0.76  # horizontal distance from the base the gripper can reach pointing down
+MAX_OBJECTS = 100  # far more than a 0.6 m table holds; bounds the pairwise overlap check
+NAME_PATTERN = r"^[A-Za-z0-9_.-]{1,64}$"  # names become MuJoCo body names and file names
+# Radius of the circle around an object's footprint, in units of its size (extent), from the
+# geometry of world/assets.py: a cube's half diagonal, a block's (e x e/2) half diagonal, the
+# cylinder's radius e/3.2, the bounding circle of the banana's arc of capsules.
+FOOTPRINT: dict[str, float] = {
+    "cube": math.sqrt(2) / 2,
+    "block": math.hypot(0.5, 0.25),
+    "sphere": 0.5,
+    "cylinder": 1 / 3.2,
+    "plate": 0.5,
+    "donut": 0.5,
+    "banana": 0.56,
+}
+PositiveLength = Annotated[float, Field(gt=0)]
+Unit = Annotated[float, Field(ge=0, le=1)]
 
 
 class SceneError(ValueError):
@@ -28,21 +44,21 @@ class SceneError(ValueError):
 class Table(BaseModel):
     """The table top: centred at the origin, its surface at z = 0."""
 
-    model_config = ConfigDict(extra="forbid")
-    size: tuple[float, float] = (0.6, 0.5)
-    colour: tuple[float, float, float] = (0.78, 0.76, 0.72)
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+    size: tuple[PositiveLength, PositiveLength] = (0.6, 0.5)
+    colour: tuple[Unit, Unit, Unit] = (0.78, 0.76, 0.72)
 
 
 class SceneObject(BaseModel):
     """One object on the table."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
     shape: str
     color: str
     position: tuple[float, float]
     yaw: float = 0.0  # degrees
-    size: float | None = None  # metres; default per shape
-    name: str | None = None
+    size: PositiveLength | None = None  # metres; default per shape
+    name: Annotated[str, Field(pattern=NAME_PATTERN)] | None = None
 
     @property
     def extent(self) -> float:
@@ -52,16 +68,7 @@ class SceneObject(BaseModel):
     @property
     def footprint_radius(self) -> float:
         """Radius of a circle around the object's footprint (for overlap checks)."""
-        e = self.extent
-        return {
-            "cube": e * 0.71,
-            "block": e * 0.56,
-            "sphere": e / 2,
-            "cylinder": 0.022,
-            "plate": e / 2,
-            "donut": e / 2,
-            "banana": e * 0.42,
-        }[self.shape]
+        return self.extent * FOOTPRINT[self.shape]
 
 
 class Scene(BaseModel):
@@ -69,7 +76,7 @@ class Scene(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     table: Table = Table()
-    objects: list[SceneObject] = Field(default_factory=list)
+    objects: list[SceneObject] = Field(default_factory=list, max_length=MAX_OBJECTS)
     source: str = "<scene>"
 
     def names(self) -> list[str]:
@@ -88,13 +95,23 @@ def parse_scene_text(text: str, source: str = "<scene>") -> Scene:
         data, line = parse_yaml(text)
     except YamlError as exc:
         raise SceneError(source, exc.line, exc.key, exc.message) from None
-    data = data or {}
+    data = {} if data is None else data
+    if not isinstance(data, dict):
+        raise SceneError(
+            source,
+            line(),
+            "scene",
+            f"a scene is a mapping with 'table' and 'objects', not a {type(data).__name__}",
+        )
     try:
         scene = Scene.model_validate({**data, "source": source})
     except ValidationError as exc:
         e = exc.errors()[0]
         loc = tuple(e["loc"])
-        raise SceneError(source, line(*loc), ".".join(str(p) for p in loc), e["msg"]) from None
+        message = e["msg"]
+        if e["type"] == "string_pattern_mismatch":
+            message = "a name may use letters, digits, '_', '-' and '.' (1 to 64 of them)"
+        raise SceneError(source, line(*loc), ".".join(str(p) for p in loc), message) from None
     check_scene(scene, line)
     return scene
 
@@ -103,6 +120,17 @@ def check_scene(scene: Scene, line=lambda *path: None) -> None:
     """Semantic checks: known shapes and colours, on the table, apart, within reach."""
     src = scene.source
     half_x, half_y = scene.table.size[0] / 2, scene.table.size[1] / 2
+    first: dict[str, int] = {}
+    for i, name in enumerate(scene.names()):
+        if name in first:
+            raise SceneError(
+                src,
+                line("objects", i),
+                f"objects[{i}].name",
+                f"the name '{name}' is already used by objects[{first[name]}] (given or "
+                "generated as <color>_<shape>, numbered when repeated); give it another name",
+            )
+        first[name] = i
     for i, o in enumerate(scene.objects):
         key = f"objects[{i}]"
         if o.shape not in SHAPES:
@@ -150,9 +178,8 @@ def check_scene(scene: Scene, line=lambda *path: None) -> None:
 
 def load_scene(path: str | os.PathLike) -> Scene:
     """Read and validate a scene file."""
-    path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SceneError(str(path), None, "file", f"cannot read it ({exc.strerror})") from None
+        text = read_text_file(path)
+    except YamlError as exc:
+        raise SceneError(str(path), exc.line, exc.key, exc.message) from None
     return parse_scene_text(text, str(path))
