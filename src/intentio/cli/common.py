@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import NoReturn
@@ -24,6 +25,8 @@ from typer.core import TyperGroup
 console = Console(markup=False, highlight=False, soft_wrap=True)
 err_console = Console(stderr=True, markup=False, highlight=False, soft_wrap=True)
 
+# click's UsageError (typer vendors click and exports only this subclass of it)
+_UsageError: type[Exception] = typer.BadParameter.__mro__[1]
 INTERRUPTED = 130  # the shell's status for a process ended by Ctrl-C (128 + SIGINT)
 
 
@@ -50,7 +53,7 @@ def describe_error(exc: BaseException) -> str:
     if isinstance(exc, OSError) and exc.filename is not None:
         reason = exc.strerror or str(exc)
         return f"{exc.filename}: {reason}; check the path and its permissions"
-    if isinstance(exc, MemoryError):
+    if isinstance(exc, MemoryError) and not isinstance(exc, _user_errors()[1]):
         return (
             f"out of memory ({exc or 'no details'}); make the architecture smaller or run on "
             "a machine with more memory"
@@ -69,12 +72,26 @@ def debug_enabled(ctx: typer.Context | None) -> bool:
     return False
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    err_console.print(f"warning: {message}")
+
+
 class CommandGroup(TyperGroup):
     """The root command group: the single place where user errors become messages."""
 
     def invoke(self, ctx: typer.Context):
         try:
-            return super().invoke(ctx)
+            with warnings.catch_warnings():
+                warnings.showwarning = _show_warning
+                return super().invoke(ctx)
+        except _UsageError as exc:
+            if debug_enabled(ctx):
+                raise
+            where = exc.ctx.command_path if exc.ctx is not None else "intentio"
+            err_console.print(
+                f"error: {' '.join(exc.format_message().split())} (see '{where} --help')"
+            )
+            raise typer.Exit(code=2) from None
         except _user_errors() as exc:
             if debug_enabled(ctx):
                 raise

@@ -18,8 +18,9 @@ from .errors import MemoryLimitError, ParameterError
 DEFAULT_FRACTION = 0.5  # leave room for the host program, plots and the rest of the machine
 ENVIRONMENT = "INTENTIO_MEMORY_LIMIT"
 # Arrays of an element's size a stepper holds for a stateful element: activation, output,
-# input sum, noise, scratch, lateral interaction and complex FFT buffers (two floats each).
-STATE_ARRAYS = 10
+# input sum, noise, scratch, lateral interaction, complex FFT buffers (two floats each), and
+# temporaries; 16 matches the 12.7 GB measured for a 10^8-neuron field.
+STATE_ARRAYS = 16
 SOURCE_ARRAYS = 2  # its value and the coupled copy arriving at the target
 _UNITS = {"": 1, "k": 1e3, "m": 1e6, "g": 1e9, "t": 1e12}
 

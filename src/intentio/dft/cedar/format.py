@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -99,12 +100,18 @@ def _read_json(path: Path) -> Obj:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CedarFormatError(f"{path}: cannot read the file ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise CedarFormatError(
+            f"{path}: not UTF-8 text (byte offset {exc.start}); cedar writes UTF-8 JSON"
+        ) from None
     try:
         root = json.loads(text, object_pairs_hook=Obj)
     except json.JSONDecodeError as exc:
         raise CedarFormatError(
             f"{path}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})"
         ) from None
+    except RecursionError:
+        raise CedarFormatError(f"{path}: the JSON is nested too deeply to read") from None
     if not isinstance(root, Obj) or ("steps" not in root and "groups" not in root):
         raise CedarFormatError(
             f"{path}: not a cedar architecture (no 'steps' or 'groups' at the top level)"
@@ -123,6 +130,8 @@ def _parse_time(text: str, where: str) -> float:
     scale = {"s": 1000.0, "ms": 1.0, "us": 1e-3}.get(unit)
     if scale is None:
         raise CedarFormatError(f"{where}: unknown time unit {unit!r} in {text!r}")
+    if not (math.isfinite(value) and value > 0):
+        raise CedarFormatError(f"{where}: the time {text!r} must be a positive number")
     return value * scale
 
 

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any
+import functools
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 from ..couplings import DROPPED, Convolution, Coupling, Flip, Projection, StaticGain
 from ..element import Element
+from ..errors import DFTError
 from ..field import NeuralField
 from ..kernels import BoxKernel, GaussKernel, Kernel
 from ..memory import Preshape
@@ -27,6 +30,28 @@ from .format import (
     Obj,
     Step,
 )
+
+_Converter = TypeVar("_Converter", bound=Callable[..., Any])
+
+
+def _typed(convert: _Converter) -> _Converter:
+    """Turn a wrong-typed value (a string where a list belongs, a list where a number does)
+    met while converting ``step`` into a located :class:`CedarFormatError`."""
+
+    @functools.wraps(convert)
+    def checked(step: Step, path: str, *args: Any) -> Any:
+        try:
+            return convert(step, path, *args)
+        except DFTError:
+            raise
+        except (TypeError, ValueError, AttributeError, KeyError) as exc:
+            raise CedarFormatError(
+                f"{path}: step '{step.name}' ({step.type}): a value has the wrong type "
+                f'({exc}); cedar writes numbers as strings ("5"), sizes and sigmas as lists '
+                '(["50"]), kernels and sigmoids as objects'
+            ) from None
+
+    return checked  # type: ignore[return-value]
 
 
 def _number(step: Step, key: str, default: Any = None, path: str = "") -> float:
@@ -128,6 +153,7 @@ def _border(obj: Any, where: str) -> str:
     return BORDERS_IN[border]
 
 
+@_typed
 def _element(step: Step, path: str) -> Element:
     where = f"{path}: step '{step.name}'"
     p = step.params
@@ -177,6 +203,7 @@ def _element(step: Step, path: str) -> Element:
     raise AssertionError(step.type)
 
 
+@_typed
 def _coupling(step: Step, path: str) -> Coupling | None:
     """The coupling a processing step stands for (None: identity)."""
     where = f"{path}: step '{step.name}'"
