@@ -80,10 +80,14 @@ class Scene(BaseModel):
     source: str = "<scene>"
 
     def names(self) -> list[str]:
-        """Object names: given, or '<color>_<shape>' (numbered when repeated)."""
+        """Object names: given (verbatim), or '<color>_<shape>' (numbered when repeated);
+        :func:`check_scene` refuses a scene in which two of them are the same."""
         out, seen = [], {}
         for o in self.objects:
-            base = o.name or f"{o.color}_{o.shape}"
+            if o.name:
+                out.append(o.name)
+                continue
+            base = f"{o.color}_{o.shape}"
             seen[base] = seen.get(base, 0) + 1
             out.append(base if seen[base] == 1 else f"{base}_{seen[base]}")
         return out
