@@ -16,7 +16,8 @@ from typing import Any
 import yaml
 
 MAX_BYTES = 1_000_000  # plan and scene files are a few kB; a megabyte is no hand-written file
-MAX_VALUES = 100_000  # values after alias expansion (a 331-byte alias bomb expands to 10^9)
+MAX_VALUES = 20_000  # values after alias expansion (a 331-byte alias bomb expands to 10^9);
+# a plan of 8 actions has about 60, a scene of 100 objects about 800
 MAX_DEPTH = 50  # nesting of lists and mappings (plans and scenes need 4)
 
 
@@ -28,8 +29,14 @@ class YamlError(ValueError):
         super().__init__(f"line {line}: {key}: {message}")
 
 
+_CONSTRUCTOR = yaml.SafeLoader("")  # one for all scalars: making a loader costs ~10 us
+
+
 def _scalar(node: yaml.Node) -> Any:
-    return yaml.SafeLoader("").construct_object(node)
+    try:
+        return _CONSTRUCTOR.construct_object(node)
+    finally:
+        _CONSTRUCTOR.constructed_objects.clear()
 
 
 def read_text_file(path: str | os.PathLike, max_bytes: int = MAX_BYTES) -> str:

@@ -1,0 +1,1 @@
+objects: {O1: [bléu]}

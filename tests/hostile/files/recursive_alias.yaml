@@ -1,0 +1,1 @@
+objects: &loop {O1: [*loop]}

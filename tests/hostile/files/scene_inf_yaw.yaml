@@ -1,0 +1,2 @@
+objects:
+  - {shape: cube, color: red, position: [0.0, 0.0], yaw: .inf}

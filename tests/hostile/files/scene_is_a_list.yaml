@@ -1,0 +1,1 @@
+- {shape: cube, color: red, position: [0, 0]}

@@ -1,0 +1,2 @@
+objects:
+  - {shape: cube, color: red, position: [.nan, 0.0]}

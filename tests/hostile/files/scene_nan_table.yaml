@@ -1,0 +1,1 @@
+table: {size: [.nan, 0.5]}

@@ -1,0 +1,2 @@
+objects:
+  - {shape: sphere, color: red, position: [0.0, 0.0], size: -0.05}
