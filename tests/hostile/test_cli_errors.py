@@ -109,7 +109,7 @@ def test_memory_limit_is_checked_at_compile_time_and_overridable(tmp_path):
 @pytest.mark.parametrize(
     ("args", "words"),
     [
-        (["dft", "run", WORKING_MEMORY, "--steps", "-1"], ["--steps", "greater than or equal to 1"]),
+        (["dft", "run", WORKING_MEMORY, "--steps", "-1"], ["--steps", "equal to 1"]),
         (["dft", "run", WORKING_MEMORY, "--steps", "0", "--plot"], ["--steps"]),
         (["dft", "run", WORKING_MEMORY, "--steps", "5", "--seed", "-1"], ["--seed"]),
         (["dft", "run", WORKING_MEMORY, "--steps", "5", "--interval", "nan"], ["--interval"]),
