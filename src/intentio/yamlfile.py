@@ -2,7 +2,7 @@
 point into the file) and refusing duplicate keys (which PyYAML would silently overwrite).
 
 Input is bounded before it costs time or memory: files larger than :data:`MAX_BYTES`, data
-that expands (through YAML aliases) to more than :data:`MAX_VALUES` values, and nesting deeper
+that repeats more than :data:`MAX_ALIAS_VALUES` values through YAML aliases, and nesting deeper
 than :data:`MAX_DEPTH` are refused with a message, never parsed for minutes.
 """
 
@@ -16,8 +16,8 @@ from typing import Any
 import yaml
 
 MAX_BYTES = 1_000_000  # plan and scene files are a few kB; a megabyte is no hand-written file
-MAX_VALUES = 20_000  # values after alias expansion (a 331-byte alias bomb expands to 10^9);
-# a plan of 8 actions has about 60, a scene of 100 objects about 800
+MAX_ALIAS_VALUES = 20_000  # values repeated through aliases (a 331-byte alias bomb repeats
+# 10^9; a plan that shares an object list or two repeats a few dozen)
 MAX_DEPTH = 50  # nesting of lists and mappings (plans and scenes need 4)
 
 
@@ -29,6 +29,7 @@ class YamlError(ValueError):
         super().__init__(f"line {line}: {key}: {message}")
 
 
+_COMPOSER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml: ~20x faster
 _CONSTRUCTOR = yaml.SafeLoader("")  # one for all scalars: making a loader costs ~10 us
 
 
@@ -76,7 +77,7 @@ def parse_yaml(text: str) -> tuple[Any, Callable[..., int | None]]:
             None, "yaml", f"the text has {len(text):,} characters; at most {MAX_BYTES:,}"
         )
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=_COMPOSER)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc)
@@ -86,17 +87,21 @@ def parse_yaml(text: str) -> tuple[Any, Callable[..., int | None]]:
     except RecursionError:
         raise YamlError(None, "yaml", "nested too deeply to be a plan or scene") from None
     lines: dict[tuple, int] = {}
-    budget = [MAX_VALUES]
+    seen: set[int] = set()  # nodes met before: an alias repeats them
+    repeated = [0]
 
     def convert(node: yaml.Node, path: tuple) -> Any:
-        budget[0] -= 1
-        if budget[0] < 0:
-            raise YamlError(
-                node.start_mark.line + 1,
-                ".".join(map(str, path)) or "yaml",
-                f"the data expands to more than {MAX_VALUES:,} values (through aliases "
-                "'*name'?); write it out plainly",
-            )
+        if id(node) in seen:
+            repeated[0] += 1
+            if repeated[0] > MAX_ALIAS_VALUES:
+                raise YamlError(
+                    node.start_mark.line + 1,
+                    ".".join(map(str, path)) or "yaml",
+                    f"aliases ('*name') repeat more than {MAX_ALIAS_VALUES:,} values; write "
+                    "the data out plainly",
+                )
+        else:
+            seen.add(id(node))
         if len(path) > MAX_DEPTH:
             raise YamlError(
                 node.start_mark.line + 1,

@@ -38,7 +38,7 @@ def assert_user_error(result, status: int, *words: str) -> str:
 @pytest.mark.parametrize(
     ("command", "file", "words"),
     [
-        ("plan check", "alias_bomb.yaml", ["alias_bomb.yaml", "20,000 values", "aliases"]),
+        ("plan check", "alias_bomb.yaml", ["alias_bomb.yaml", "aliases", "20,000 values"]),
         ("plan check", "recursive_alias.yaml", ["recursive_alias.yaml", "nested more than"]),
         ("plan check", "plan_is_a_list.yaml", ["plan_is_a_list.yaml", "valid dictionary"]),
         ("plan check", "plan_latin1.yaml", ["plan_latin1.yaml", "not UTF-8", "0xe9"]),
