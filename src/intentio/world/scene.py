@@ -17,7 +17,8 @@ MAX_OBJECTS = 100  # far more than a 0.6 m table holds; bounds the pairwise over
 NAME_PATTERN = r"^[A-Za-z0-9_.-]{1,64}$"  # names become MuJoCo body names and file names
 # Radius of the circle around an object's footprint, in units of its size (extent), from the
 # geometry of world/assets.py: a cube's half diagonal, a block's (e x e/2) half diagonal, the
-# cylinder's radius e/3.2, the bounding circle of the banana's arc of capsules.
+# cylinder's radius e/3.2. The banana's arc reaches 0.56 e from its centre at the tips only;
+# 0.42 e is the world's long-standing compromise between its tips and its narrow middle.
 FOOTPRINT: dict[str, float] = {
     "cube": math.sqrt(2) / 2,
     "block": math.hypot(0.5, 0.25),
@@ -25,7 +26,7 @@ FOOTPRINT: dict[str, float] = {
     "cylinder": 1 / 3.2,
     "plate": 0.5,
     "donut": 0.5,
-    "banana": 0.56,
+    "banana": 0.42,
 }
 PositiveLength = Annotated[float, Field(gt=0)]
 Unit = Annotated[float, Field(ge=0, le=1)]
