@@ -52,7 +52,11 @@ def assert_user_error(result, status: int, *words: str) -> str:
         ("world show", "scene_large_cylinder.yaml", ["objects[1]", "overlaps", "cylinder"]),
         ("world show", "scene_quote_name.yaml", ["objects.0.name", "letters, digits"]),
         ("world show", "scene_name_clash.yaml", ["objects[1].name", "'red_cube'", "objects[0]"]),
-        ("dft info", "cedar_nan_resting_level.json", ["'f'", "resting_level", "nan"]),
+        (
+            "dft info",
+            "cedar_nan_resting_level.json",
+            ["resting_level.json: NeuralField 'f'", "nan"],
+        ),
         ("dft info", "cedar_string_amplitude.json", ["step 'f'", "wrong type", "'strong'"]),
         ("dft info", "cedar_kernel_is_a_string.json", ["step 'f'", "wrong type"]),
         ("dft info", "cedar_sizes_as_string.json", ["step 'f'", "'sizes'", "fifty"]),

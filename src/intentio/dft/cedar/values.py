@@ -8,7 +8,7 @@ from typing import Any, TypeVar
 
 from ..couplings import DROPPED, Convolution, Coupling, Flip, Projection, StaticGain
 from ..element import Element
-from ..errors import DFTError
+from ..errors import DFTError, ParameterError
 from ..field import NeuralField
 from ..kernels import BoxKernel, GaussKernel, Kernel
 from ..memory import Preshape
@@ -42,6 +42,8 @@ def _typed(convert: _Converter) -> _Converter:
     def checked(step: Step, path: str, *args: Any) -> Any:
         try:
             return convert(step, path, *args)
+        except ParameterError as exc:  # e.g. a NaN: the engine names the key, we add the file
+            raise CedarFormatError(f"{path}: {exc}") from None
         except DFTError:
             raise
         except (TypeError, ValueError, AttributeError, KeyError) as exc:
