@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from typing import NoReturn
 
 from pydantic import ValidationError
 
@@ -42,6 +43,9 @@ def parse_plan_text(
         raise PlanError(
             source, None, "plan", "the file is empty; a plan needs 'objects' and 'actions'"
         )
+    actions = data.get("actions") if isinstance(data, dict) else None
+    if isinstance(actions, dict) and len(actions) > max_actions:  # before building models
+        _too_many_actions(source, lines, len(actions), max_actions)
     try:
         raw = RawPlan.model_validate(data)
     except ValidationError as exc:
@@ -57,10 +61,10 @@ def parse_plan_text(
         elif error["type"] == "missing":
             message = f"'{loc[-1]}' is required"
         raise PlanError(source, lines(*loc), key, message) from None
-    return _resolve(raw, source, lines, max_actions, max_objects)
+    return _resolve(raw, source, lines, max_objects)
 
 
-def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: int) -> Plan:
+def _resolve(raw: RawPlan, source: str, lines, max_objects: int) -> Plan:
     objects: dict[str, ObjectSpec] = {}
     for name, concepts in raw.objects.items():
         colours = [c for c in concepts if c in COLOURS]
@@ -170,15 +174,6 @@ def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: in
             )
         actions[name] = ActionSpec(name, a.action, a.target, reference, tuple(a.after))
     _check_cycles(actions, source, lines)
-    if len(actions) > max_actions:
-        raise PlanError(
-            source,
-            lines("actions"),
-            "actions",
-            f"the plan has {len(actions)} actions but the conceptual structure "
-            f"holds {max_actions}; raise it with --max-actions {len(actions)} "
-            f"(Python: ConceptParameters(max_actions={len(actions)}))",
-        )
     if len(objects) > max_objects:
         raise PlanError(
             source,
@@ -192,6 +187,17 @@ def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: in
     if not actions:
         raise PlanError(source, lines("actions"), "actions", "a plan needs at least one action")
     return Plan(objects, actions, source)
+
+
+def _too_many_actions(source: str, lines, count: int, max_actions: int) -> NoReturn:
+    raise PlanError(
+        source,
+        lines("actions"),
+        "actions",
+        f"the plan has {count} actions but the conceptual structure "
+        f"holds {max_actions}; raise it with --max-actions {count} "
+        f"(Python: ConceptParameters(max_actions={count}))",
+    )
 
 
 def _check_cycles(actions: dict[str, ActionSpec], source: str, lines) -> None:
