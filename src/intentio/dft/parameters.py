@@ -71,9 +71,7 @@ class Parametrised:
                 owner = type(self).__name__
                 label = self.__dict__.get("name")
                 owner = f"{owner} '{label}'" if isinstance(label, str) else owner
-                raise ParameterError(
-                    f"{owner}: parameter '{name}' is {bad!r}; give a finite number"
-                )
+                raise ParameterError(f"{owner}: parameter '{name}' is {bad}; give a finite number")
         object.__setattr__(self, name, value)
         if name in type(self).parameters:
             object.__setattr__(self, "_revision", self.__dict__.get("_revision", 0) + 1)
