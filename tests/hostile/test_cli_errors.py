@@ -151,6 +151,9 @@ def test_unusable_out_is_refused_before_any_work(tmp_path):
     )
     result = invoke("dft", "run", WORKING_MEMORY, "--steps", "200000", "--out", plain / "run")
     assert_user_error(result, 1, "plain.txt is not a directory")
+    if Path("/proc/self").is_dir():  # a file system nobody can write to, not even root
+        result = invoke("dft", "run", WORKING_MEMORY, "--steps", "200000", "--out", "/proc/x")
+        assert_user_error(result, 1, "/proc is not writable")
     result = invoke("dft", "run", WORKING_MEMORY, "--steps", "5", "--out", plain)
     assert_user_error(result, 1, "is a file")
     assert plain.read_text() == "not a directory"

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import tempfile
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -152,8 +153,12 @@ def _writable_directory(directory: Path, option: str) -> None:
         existing = existing.parent
     if not existing.is_dir():
         fail(f"{option} {directory}: {existing} is not a directory; choose another path")
-    if not os.access(existing, os.W_OK | os.X_OK):
-        fail(f"{option} {directory}: {existing} is not writable; choose another path")
+    try:  # a real probe: permissions, read-only file systems, quotas (os.access lies to root)
+        with tempfile.TemporaryFile(dir=existing):
+            pass
+    except OSError as exc:
+        reason = exc.strerror or exc
+        fail(f"{option} {directory}: {existing} is not writable ({reason}); choose another path")
 
 
 def output_file(path: Path, suffix: str, option: str = "--out") -> Path:
