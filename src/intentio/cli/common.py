@@ -54,7 +54,9 @@ def describe_error(exc: BaseException) -> str:
     if isinstance(exc, OSError) and exc.filename is not None:
         reason = exc.strerror or str(exc)
         return f"{exc.filename}: {reason}; check the path and its permissions"
-    if isinstance(exc, MemoryError) and not isinstance(exc, _user_errors()[1]):
+    from intentio.dft import DFTError
+
+    if isinstance(exc, MemoryError) and not isinstance(exc, DFTError):
         return (
             f"out of memory ({exc or 'no details'}); make the architecture smaller or run on "
             "a machine with more memory"
@@ -93,6 +95,8 @@ class CommandGroup(TyperGroup):
                 f"error: {' '.join(exc.format_message().split())} (see '{where} --help')"
             )
             raise typer.Exit(code=2) from None
+        except BrokenPipeError:  # the reader of our output went away (| head): typer's business
+            raise
         except _user_errors() as exc:
             if debug_enabled(ctx):
                 raise
