@@ -22,6 +22,7 @@ ENVIRONMENT = "INTENTIO_MEMORY_LIMIT"
 # temporaries; 16 matches the 12.7 GB measured for a 10^8-neuron field.
 STATE_ARRAYS = 16
 SOURCE_ARRAYS = 2  # its value and the coupled copy arriving at the target
+ALWAYS_ALLOWED = 64e6  # bytes; below this no limit is asked for (reading it costs ~30 us)
 _UNITS = {"": 1, "k": 1e3, "m": 1e6, "g": 1e9, "t": 1e12}
 
 
@@ -74,6 +75,8 @@ def check_allocation(owner: str, sizes: Iterable[int], arrays: int, itemsize: in
     """Refuse an element of ``sizes`` before it allocates ``arrays`` arrays of that size."""
     count = math.prod(sizes)
     needed = float(count) * arrays * itemsize
+    if needed < ALWAYS_ALLOWED and ENVIRONMENT not in os.environ:
+        return
     limit = memory_limit()
     if needed > limit:
         raise MemoryLimitError(
@@ -101,6 +104,8 @@ def check_architecture(architecture, override: float | None = None) -> None:
     sizes = {e.name: element_bytes(e, itemsize) for e in architecture}
     coupled = sum(2.0 * math.prod(c.target.shape) * itemsize for c in architecture.connections)
     needed = sum(sizes.values()) + coupled
+    if needed < ALWAYS_ALLOWED and override is None and ENVIRONMENT not in os.environ:
+        return
     limit = memory_limit(override)
     if needed <= limit:
         return
