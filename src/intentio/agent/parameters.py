@@ -60,3 +60,29 @@ class ConceptParameters:
         """Raise ValueError for unusable sizes."""
         if self.max_actions < 1 or self.max_objects < 2:
             raise ValueError("ConceptParameters: need max_actions >= 1 and max_objects >= 2")
+
+
+# --- sensor front end (agent/io): pixels and depth to field inputs -------------------------
+@dataclass(frozen=True)
+class VisionParameters:
+    """Thresholds of the sensor front end (agent/io). Lengths in metres, angles in degrees.
+
+    Foreground is decided from depth first (height above the table plane) and then colour:
+    the palette's colours have HSV saturation > 0.8, the table 0.08 and the robot's links,
+    pads and camera mast are grey (saturation <= 0.17), so a saturation floor between them
+    excludes the robot from pixels alone."""
+
+    foreground_height: float = 0.005  # above the table top: object, not table (brief: ~5 mm)
+    min_saturation: float = 0.35  # between the robot's grey (<= 0.17) and the palette (> 0.8)
+    min_value: float = 0.08  # HSV value below which a pixel's saturation is noise
+    table_tolerance: float = 0.005  # a ray hitting below z = -5 mm missed the table (floor)
+    depth_jump: float = 0.015  # neighbours this far apart in depth: an occluding edge
+    hue_jump: float = 12.0  # neighbours this far apart in hue: a colour edge (palette: >= 25)
+    min_blob_area: float = 2e-4  # m^2 seen (2 cm^2): smaller fragments get no shape
+    top_view_cell: float = 0.004  # cell of a blob's top-view height map (about 2 px at 320x240)
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.min_saturation < 1.0:
+            raise ValueError("VisionParameters.min_saturation must lie in (0, 1)")
+        if self.foreground_height <= 0 or self.top_view_cell <= 0 or self.depth_jump <= 0:
+            raise ValueError("VisionParameters: heights, jumps and cells must be > 0")

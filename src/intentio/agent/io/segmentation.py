@@ -1,0 +1,130 @@
+"""Per-pixel sensing of one observation: hue, saturation, height above the table from depth and
+the camera model, the object foreground, and its connected components (blobs).
+
+Everything here is whole-array numpy / scikit-image; no loop runs over pixels. The robot is
+excluded by colour alone: its links, pads and camera mast are grey (HSV saturation <= 0.17),
+the palette's objects are saturated (> 0.8), so a foreground pixel must be both above the
+table plane (depth) and saturated (colour).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from skimage.measure import label
+
+from intentio.agent.parameters import VisionParameters
+from intentio.world import Intrinsics, Observation
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """Pixel maps of one observation (H x W each)."""
+
+    foreground: np.ndarray  # bool: object pixel (above the table and saturated)
+    labels: np.ndarray  # int32: blob index 1..n_blobs, 0 = no blob
+    n_blobs: int
+    height: np.ndarray  # float32 m above the table top; 0 on the table, the floor, the robot
+    hue: np.ndarray  # float32 degrees 0..360
+    saturation: np.ndarray  # float32 0..1
+    depth: np.ndarray  # float32 metres along the optical axis
+    rays: np.ndarray  # (H, W, 3) camera-frame direction of each pixel per metre of depth
+    rotation: np.ndarray  # camera orientation (columns: x right, y up, z backward)
+    origin: np.ndarray  # camera position (world frame)
+
+    def points(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """World (= table frame) points of the given pixels, shape (N, 3)."""
+        local = self.rays[rows, cols] * self.depth[rows, cols, None]
+        return self.origin + local @ self.rotation.T
+
+
+@lru_cache(maxsize=8)
+def _camera_rays(intrinsics: Intrinsics) -> np.ndarray:
+    """Per-pixel camera-frame directions (x right, y up, z backward) per metre of depth; the
+    same pinhole model as :func:`intentio.world.pixel_to_world`."""
+    f = intrinsics.focal
+    v, u = np.mgrid[0 : intrinsics.height, 0 : intrinsics.width].astype(np.float64)
+    x = (u + 0.5 - intrinsics.width / 2.0) / f
+    y = -(v + 0.5 - intrinsics.height / 2.0) / f
+    rays = np.stack([x, y, -np.ones_like(x)], axis=-1).astype(np.float32)
+    rays.setflags(write=False)
+    return rays
+
+
+def hue_saturation_value(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """HSV of an 8-bit RGB image (hue in degrees), as skimage's ``rgb2hsv`` but in float32
+    on whole arrays (about 10x faster, which the per-tick budget needs)."""
+    r, g, b = np.moveaxis(rgb, -1, 0).astype(np.float32)  # contiguous planes: fast
+    value = np.maximum(np.maximum(r, g), b)
+    chroma = value - np.minimum(np.minimum(r, g), b)
+    scale = np.float32(60.0) / np.maximum(chroma, np.float32(1.0))
+    hue = np.where(
+        value == r,
+        (g - b) * scale,
+        np.where(
+            value == g, (b - r) * scale + np.float32(120.0), (r - g) * scale + np.float32(240.0)
+        ),
+    )
+    hue[hue < 0] += np.float32(360.0)
+    hue[chroma == 0] = 0.0
+    saturation = chroma / np.maximum(value, np.float32(1.0))
+    return hue, saturation, value * np.float32(1.0 / 255.0)
+
+
+def _edges(depth: np.ndarray, hue: np.ndarray, params: VisionParameters) -> np.ndarray:
+    """Pixels on the far or right/lower side of an occluding (depth) or colour (hue) edge with
+    a 4-neighbour; removing them splits touching or overlapping objects into their own blobs."""
+    edges = np.zeros(depth.shape, dtype=bool)
+    for axis in (0, 1):
+        d = np.diff(depth, axis=axis)
+        h = np.abs(np.diff(hue, axis=axis))
+        colour_edge = np.minimum(h, 360.0 - h) > params.hue_jump
+        lead = [slice(None), slice(None)]
+        trail = [slice(None), slice(None)]
+        lead[axis], trail[axis] = slice(0, -1), slice(1, None)
+        edges[tuple(trail)] |= (d > params.depth_jump) | colour_edge  # second pixel is farther
+        edges[tuple(lead)] |= d < -params.depth_jump  # first pixel is farther
+    return edges
+
+
+def segment(obs: Observation, params: VisionParameters | None = None) -> Segmentation:
+    """Foreground, height above the table and blobs of one observation."""
+    params = params or VisionParameters()
+    depth = np.asarray(obs.depth, dtype=np.float32)
+    if depth.shape != obs.rgb.shape[:2] or obs.rgb.shape[2:] != (3,):
+        raise ValueError(
+            f"observation: rgb {obs.rgb.shape} and depth {depth.shape} must be H x W x 3 and "
+            "H x W of the same size"
+        )
+    if depth.shape != (obs.intrinsics.height, obs.intrinsics.width):
+        raise ValueError(
+            f"observation: images are {depth.shape[1]}x{depth.shape[0]} but the intrinsics say "
+            f"{obs.intrinsics.width}x{obs.intrinsics.height}"
+        )
+    rotation = np.asarray(obs.camera_pose.rotation, dtype=np.float64)
+    origin = np.asarray(obs.camera_pose.position, dtype=np.float64)
+    rays = _camera_rays(obs.intrinsics)
+    z = np.float32(origin[2]) + (rays @ rotation[2].astype(np.float32)) * depth
+    hue, saturation, value = hue_saturation_value(obs.rgb)
+    foreground = (
+        (z > params.foreground_height)
+        & (saturation > params.min_saturation)
+        & (value > params.min_value)
+    )
+    height = np.where(foreground, z, np.float32(0.0)).astype(np.float32)
+    cut = foreground & ~_edges(depth, hue, params)
+    labels, n_blobs = label(cut, connectivity=1, return_num=True)
+    return Segmentation(
+        foreground=foreground,
+        labels=labels.astype(np.int32, copy=False),
+        n_blobs=int(n_blobs),
+        height=height,
+        hue=hue,
+        saturation=saturation,
+        depth=depth,
+        rays=rays,
+        rotation=rotation,
+        origin=origin,
+    )

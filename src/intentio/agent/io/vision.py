@@ -1,0 +1,132 @@
+"""Field inputs from one observation: hue x space, saliency, height, shape and the table
+location seen at each cell of the retinal field grid.
+
+Pixels are pooled into field cells with ``np.bincount`` over a per-pixel cell index (exact
+area pooling; any image size and grid), never with Python loops over pixels. The robot is left
+out by colour: foreground pixels must be above the table (depth) *and* saturated (the robot is
+grey), see :mod:`intentio.agent.io.segmentation`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from intentio.agent.parameters import VisionParameters
+from intentio.world import SHAPES, Observation
+
+from .blob_features import group_max
+from .segmentation import Segmentation, segment
+from .shapes import Blob, ShapeClassifier, blobs_of_segmentation
+
+DEFAULT_GRID = (48, 64)  # rows x cols of the retinal fields (MODEL.md 4.3: 64 x 48)
+DEFAULT_HUE_SAMPLES = 36  # 10 degrees per hue sample
+
+
+@dataclass(frozen=True)
+class RetinalFeatures:
+    """Field inputs computed from one Observation, at field resolution (rows x cols)."""
+
+    hue: np.ndarray  # (rows, cols, n_hue) in [0, 1]: fraction of the cell's pixels that are
+    # object pixels of hue sample k (cyclic over 0..360 deg, sample k at k * 360 / n_hue,
+    # linear interpolation between the two nearest samples), weighted by saturation
+    saliency: np.ndarray  # (rows, cols) in [0, 1]: fraction of object (non-table) pixels
+    height: np.ndarray  # (rows, cols) highest object point in the cell, metres above the
+    # table top (0 on the table/outside)
+    shape: np.ndarray  # (rows, cols, n_shapes) class probabilities of the blobs covering the
+    # cell, weighted by the fraction of the cell they cover (so inside a blob it is that
+    # blob's probability; 0 where no object); order = intentio.world.palette.SHAPES
+    table_xy: np.ndarray  # (rows, cols, 2) table-frame x, y (metres) of the surface seen at
+    # the cell centre (NaN where the ray misses the table/objects: floor, robot)
+    blobs: tuple[Blob, ...] = ()  # the measured and classified blobs (for reports and tests)
+    labels: np.ndarray | None = None  # (H, W) blob label image at camera resolution
+
+
+@lru_cache(maxsize=8)
+def _cells(height: int, width: int, rows: int, cols: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per-pixel cell index (H*W,) and pixel count per cell (rows*cols,)."""
+    row = np.arange(height) * rows // height
+    col = np.arange(width) * cols // width
+    cell = (row[:, None] * cols + col[None, :]).ravel()
+    counts = np.bincount(cell, minlength=rows * cols).astype(np.float64)
+    cell.setflags(write=False)
+    counts.setflags(write=False)
+    return cell, counts
+
+
+def _pool_hue(seg: Segmentation, cell, counts, fg, n_hue: int) -> np.ndarray:
+    position = seg.hue.ravel()[fg] * (n_hue / 360.0)
+    lower = np.floor(position)
+    upper_weight = position - lower
+    lower = lower.astype(np.intp) % n_hue
+    weight = seg.saturation.ravel()[fg]
+    base = cell[fg] * n_hue
+    size = counts.size * n_hue
+    total = np.bincount(base + lower, weight * (1.0 - upper_weight), minlength=size)
+    total += np.bincount(base + (lower + 1) % n_hue, weight * upper_weight, minlength=size)
+    return np.clip(total.reshape(counts.size, n_hue) / counts[:, None], 0.0, 1.0)
+
+
+def _pool_shape(seg: Segmentation, blobs, cell, counts) -> np.ndarray:
+    table = np.zeros((seg.n_blobs + 1, len(SHAPES)))
+    for blob in blobs:
+        table[blob.label] = blob.probabilities
+    labels = seg.labels.ravel()
+    inside = np.flatnonzero(labels)
+    cover = np.bincount(
+        cell[inside] * (seg.n_blobs + 1) + labels[inside],
+        minlength=counts.size * (seg.n_blobs + 1),
+    ).reshape(counts.size, seg.n_blobs + 1)
+    return cover @ table / counts[:, None]
+
+
+def _table_xy(seg: Segmentation, rows: int, cols: int, params: VisionParameters) -> np.ndarray:
+    height, width = seg.depth.shape
+    v = ((np.arange(rows) + 0.5) * height / rows).astype(np.intp)
+    u = ((np.arange(cols) + 0.5) * width / cols).astype(np.intp)
+    vv, uu = np.meshgrid(v, u, indexing="ij")
+    points = seg.points(vv, uu)
+    z = points[..., 2]
+    # the floor lies below the table; the robot is above it but not foreground
+    hit = (z >= -params.table_tolerance) & (
+        seg.foreground[vv, uu] | (z <= params.foreground_height)
+    )
+    return np.where(hit[..., None], points[..., :2], np.nan)
+
+
+def encode_observation(
+    obs: Observation,
+    grid: tuple[int, int] = DEFAULT_GRID,
+    n_hue: int = DEFAULT_HUE_SAMPLES,
+    classifier: ShapeClassifier | None = None,
+    params: VisionParameters | None = None,
+) -> RetinalFeatures:
+    """The retinal field inputs of one observation at ``grid`` = (rows, cols)."""
+    params = params or VisionParameters()
+    rows, cols = grid
+    height, width = obs.depth.shape
+    if not (0 < rows <= height and 0 < cols <= width) or n_hue < 2:
+        raise ValueError(
+            f"encode_observation: grid {grid} must be at most the image ({height}, {width}) "
+            f"and n_hue ({n_hue}) at least 2"
+        )
+    seg = segment(obs, params)
+    blobs = blobs_of_segmentation(seg, obs.intrinsics.focal, classifier, params)
+    cell, counts = _cells(height, width, rows, cols)
+    fg = np.flatnonzero(seg.foreground)
+    saliency = np.bincount(cell[fg], minlength=counts.size) / counts
+    if height % rows == 0 and width % cols == 0:  # whole blocks: a reshape-max
+        top = seg.height.reshape(rows, height // rows, cols, width // cols).max(axis=(1, 3))
+    else:
+        top = group_max(cell[fg], seg.height.ravel()[fg], counts.size)
+    return RetinalFeatures(
+        hue=_pool_hue(seg, cell, counts, fg, n_hue).reshape(rows, cols, n_hue),
+        saliency=saliency.reshape(rows, cols),
+        height=top.reshape(rows, cols),
+        shape=_pool_shape(seg, blobs, cell, counts).reshape(rows, cols, len(SHAPES)),
+        table_xy=_table_xy(seg, rows, cols, params),
+        blobs=tuple(blobs),
+        labels=seg.labels,
+    )
