@@ -46,9 +46,7 @@ def layouts(passes: int) -> list:
 def evaluate(world: World, obs, kind: str, records: list) -> None:
     """Append (kind, true shape, predicted shape or 'none', colour) of objects in view."""
     labelled = label_view(world, obs)
-    probabilities = default_classifier().predict_proba(
-        np.stack([f for _, _, f in labelled.measured]) if labelled.measured else np.zeros((0, 15))
-    )
+    probabilities = default_classifier().predict_proba(labelled.measured.features)
     for k, obj in enumerate(world.scene.objects):
         if labelled.visible[k] < MIN_PIXELS or k in labelled.at_border:
             continue

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
-from scipy.spatial import ConvexHull, QhullError
+from scipy.spatial import ConvexHull
 
 # one entry per feature: the name and what it tells apart
 FEATURES: dict[str, str] = {
@@ -35,7 +35,6 @@ FEATURES: dict[str, str] = {
     "centre_height": "height at the footprint's centroid over the top height: 0 in a hole/arc",
 }
 FEATURE_NAMES: tuple[str, ...] = tuple(FEATURES)
-TOP_QUANTILE = 0.98  # the top height: robust to a stray pixel
 CROSS = ndimage.generate_binary_structure(2, 1)
 SQUARE = np.ones((3, 3), dtype=bool)
 
@@ -50,10 +49,10 @@ class TopView:
     origin: np.ndarray  # table-frame x, y of cell (0, 0)
 
 
-def group_max(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
-    """Maximum of ``values`` per group ``index`` in 0..size-1 (0 for empty groups): a sort and
-    ``np.maximum.reduceat``, several times faster than ``np.maximum.at``."""
-    out = np.zeros(size)
+def group_max(index: np.ndarray, values: np.ndarray, size: int, empty: float = 0.0) -> np.ndarray:
+    """Maximum of ``values`` per group ``index`` in 0..size-1 (``empty`` for empty groups): a
+    sort and ``np.maximum.reduceat``, several times faster than ``np.maximum.at``."""
+    out = np.full(size, empty, dtype=float)
     if index.size == 0:
         return out
     order = np.argsort(index, kind="stable")
@@ -78,14 +77,13 @@ def top_view(points: np.ndarray, cell: float) -> TopView:
     return TopView(height, occupied, cell, origin)
 
 
-def _convex_area(occupied: np.ndarray) -> float:
-    """Area (cells) of the convex hull of the occupied cells' squares."""
-    edge = occupied & ~ndimage.binary_erosion(occupied, structure=CROSS)
-    corners = np.argwhere(edge)[:, None, :] + np.array([[0, 0], [0, 1], [1, 0], [1, 1]])
+def convex_area(edge_cells: np.ndarray, area: float) -> float:
+    """Area (in cells) of the convex hull of the squares of a footprint's edge cells (K, 2)."""
+    corners = edge_cells[:, None, :] + np.array([[0, 0], [0, 1], [1, 0], [1, 1]])
     try:
-        return float(ConvexHull(corners.reshape(-1, 2)).volume)  # 2-D volume is the area
-    except QhullError:  # degenerate (a line of cells)
-        return float(occupied.sum())
+        return float(ConvexHull(corners.reshape(-1, 2)).volume)  # a 2-D volume is an area
+    except (RuntimeError, ValueError):  # QhullError (a RuntimeError): a degenerate line of cells
+        return float(area)
 
 
 def blob_features(points: np.ndarray, cell: float) -> tuple[np.ndarray, TopView]:
@@ -96,8 +94,7 @@ def blob_features(points: np.ndarray, cell: float) -> tuple[np.ndarray, TopView]
     cost per blob)."""
     view = top_view(points, cell)
     occupied, height = view.occupied, view.height
-    z = points[:, 2]
-    top = float(np.partition(z, int(TOP_QUANTILE * (z.size - 1)))[int(TOP_QUANTILE * (z.size - 1))])
+    top = float(points[:, 2].max())  # renders have no stray depth pixels
     inside = height[occupied]
     area_cells = float(inside.size)
     filled = ndimage.binary_fill_holes(occupied)
@@ -111,6 +108,7 @@ def blob_features(points: np.ndarray, cell: float) -> tuple[np.ndarray, TopView]
     eigen, axes = np.linalg.eigh(centred.T @ centred / area_cells + np.eye(2) / 12.0)
     minor, major = 4.0 * np.sqrt(eigen)
     spans = np.ptp(centred @ axes, axis=0) + 1.0
+    edge = np.argwhere(occupied & ~ndimage.binary_erosion(occupied, structure=CROSS))
     ci, cj = np.clip(np.rint(centre).astype(int), 0, np.array(occupied.shape) - 1)
     width = minor * cell
     values = {
@@ -125,7 +123,7 @@ def blob_features(points: np.ndarray, cell: float) -> tuple[np.ndarray, TopView]
         "rim_height": float(height[rim].mean()) / top,
         "hole": 1.0 - area_cells / float(filled.sum()),
         "euler": float(1 - n_holes),  # of a connected footprint
-        "solidity": area_cells / max(_convex_area(occupied), area_cells),
+        "solidity": area_cells / max(convex_area(edge, area_cells), area_cells),
         "eccentricity": float(np.sqrt(max(0.0, 1.0 - eigen[0] / eigen[1]))),
         "box_fill": area_cells / float(np.prod(spans)),
         "centre_height": float(height[ci, cj]) / top,

@@ -10,23 +10,21 @@ when it is first used (a fraction of a second); no pickled model is shipped.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from scipy import ndimage
 
 from intentio.agent.parameters import VisionParameters
 from intentio.world import SHAPES, Observation
 
-from .blob_features import FEATURE_NAMES, blob_features
+from .blob_batch import BlobMeasurements, measure
+from .blob_features import FEATURE_NAMES
 from .segmentation import Segmentation, segment
 
 TRAINING_DATA = "shape_features.npz"
-FOOTPRINT_CELLS_PER_PIXEL = 1.25  # top-view cell >= 1.25 pixel footprints: few empty cells
 
 
 @dataclass(frozen=True)
@@ -115,49 +113,12 @@ def default_classifier() -> ShapeClassifier:
         return ShapeClassifier.from_file(path)
 
 
-def _circular_mean(degrees: np.ndarray, weights: np.ndarray) -> float:
-    angle = np.radians(degrees)
-    mean = math.degrees(
-        math.atan2((weights * np.sin(angle)).sum(), (weights * np.cos(angle)).sum())
-    )
-    return mean % 360.0
-
-
 def measure_blobs(
     seg: Segmentation, focal: float, params: VisionParameters | None = None
-) -> list[tuple[int, dict, np.ndarray]]:
-    """(label, measurements, feature vector) of every blob large enough to classify."""
+) -> BlobMeasurements:
+    """Measurements and features of every blob large enough to classify."""
     params = params or VisionParameters()
-    height, width = seg.labels.shape
-    out = []
-    for index, box in enumerate(ndimage.find_objects(seg.labels), start=1):
-        if box is None:
-            continue
-        rows, cols = np.nonzero(seg.labels[box] == index)
-        rows, cols = rows + box[0].start, cols + box[1].start
-        footprint = seg.depth[rows, cols] / focal  # m per pixel at the blob
-        if float(np.sum(footprint**2)) < params.min_blob_area:
-            continue
-        points = seg.points(rows, cols)
-        cell = max(params.top_view_cell, FOOTPRINT_CELLS_PER_PIXEL * float(np.median(footprint)))
-        features, view = blob_features(points, cell)
-        centre = view.origin + (np.argwhere(view.occupied).mean(axis=0) + 0.5) * view.cell
-        measured = {
-            "centroid_px": (float(cols.mean()), float(rows.mean())),
-            "table_xy": (float(centre[0]), float(centre[1])),
-            "area": float(features[FEATURE_NAMES.index("area")]),
-            "height": float(features[FEATURE_NAMES.index("height")]),
-            "hue": _circular_mean(seg.hue[rows, cols], seg.saturation[rows, cols]),
-            "n_pixels": int(rows.size),
-            "clipped": bool(
-                box[0].start == 0
-                or box[1].start == 0
-                or box[0].stop == height
-                or box[1].stop == width
-            ),
-        }
-        out.append((index, measured, features))
-    return out
+    return measure(seg, focal, params.min_blob_area, params.top_view_cell)
 
 
 def blobs_of_segmentation(
@@ -167,14 +128,25 @@ def blobs_of_segmentation(
     params: VisionParameters | None = None,
 ) -> list[Blob]:
     """Measure and classify the blobs of a segmentation."""
-    measured = measure_blobs(seg, focal, params)
-    if not measured:
+    found = measure_blobs(seg, focal, params)
+    if not len(found):
         return []
-    classifier = classifier or default_classifier()
-    probabilities = classifier.predict_proba(np.stack([f for _, _, f in measured]))
+    probabilities = (classifier or default_classifier()).predict_proba(found.features)
+    area, height = FEATURE_NAMES.index("area"), FEATURE_NAMES.index("height")
     return [
-        Blob(label=index, features=features, probabilities=p, **values)
-        for (index, values, features), p in zip(measured, probabilities)
+        Blob(
+            label=int(found.labels[k]),
+            centroid_px=(float(found.centroid_px[k, 0]), float(found.centroid_px[k, 1])),
+            table_xy=(float(found.table_xy[k, 0]), float(found.table_xy[k, 1])),
+            area=float(found.features[k, area]),
+            height=float(found.features[k, height]),
+            hue=float(found.hue[k]),
+            n_pixels=int(found.n_pixels[k]),
+            clipped=bool(found.clipped[k]),
+            features=found.features[k],
+            probabilities=probabilities[k],
+        )
+        for k in range(len(found))
     ]
 
 

@@ -40,6 +40,7 @@ from intentio.world import (
 from intentio.world.assets import CAMERA_MAST
 from intentio.world.scene import check_scene
 
+from .blob_batch import BlobMeasurements
 from .blob_features import FEATURE_NAMES
 from .segmentation import segment
 from .shapes import TRAINING_DATA, measure_blobs
@@ -109,7 +110,7 @@ class Sample:
 class LabelledView:
     """The product's blob measurements of one view with the true object of every blob."""
 
-    measured: list  # (label, measurements, features) from measure_blobs
+    measured: BlobMeasurements  # the product's measurements (measure_blobs)
     owner: np.ndarray  # per measured blob: index of its majority object (-1: none)
     purity: np.ndarray  # per measured blob: fraction of its pixels on that object
     completeness: np.ndarray  # per measured blob: fraction of that object's pixels it holds
@@ -132,7 +133,7 @@ def label_view(world: World, obs: Observation) -> LabelledView:
     seg = segment(obs)
     measured = measure_blobs(seg, obs.intrinsics.focal)
     owners, purity, completeness = [], [], []
-    for index, _, _ in measured:
+    for index in measured.labels:
         inside = objects[seg.labels == index]
         counts = np.bincount(inside[inside >= 0], minlength=n)
         k = int(np.argmax(counts)) if counts.sum() else -1
@@ -154,22 +155,23 @@ def labelled_blobs(world: World, obs: Observation, layout: int, view: int) -> It
     """Training samples of one view: every blob that lies mostly on one object."""
     labelled = label_view(world, obs)
     height, width = labelled.image_size
-    for (_, measured, features), k, purity, completeness in zip(
-        labelled.measured, labelled.owner, labelled.purity, labelled.completeness
+    found = labelled.measured
+    for j, (k, purity, completeness) in enumerate(
+        zip(labelled.owner, labelled.purity, labelled.completeness)
     ):
         if k < 0:
             continue
         obj = world.scene.objects[k]
-        u, v = measured["centroid_px"]
+        u, v = found.centroid_px[j]
         yield Sample(
-            features=features,
+            features=found.features[j],
             label=SHAPES.index(obj.shape),
             colour=list(COLOURS).index(obj.color),
             layout=layout,
             view=view,
             purity=float(purity),
             completeness=float(completeness),
-            clipped=measured["clipped"] or k in labelled.at_border,
+            clipped=bool(found.clipped[j]) or k in labelled.at_border,
             centre_offset=math.hypot(u + 0.5 - width / 2, v + 0.5 - height / 2),
         )
 
@@ -237,9 +239,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     start = time.perf_counter()
     data = collect(seeds, (args.width, args.height))
-    with atomic_path(args.out) as tmp:
-        with open(tmp, "wb") as handle:
-            np.savez_compressed(handle, **data)
+    with atomic_path(args.out) as tmp, open(tmp, "wb") as handle:
+        np.savez_compressed(handle, **data)
     counts = np.bincount(data["labels"][data["train"]], minlength=len(SHAPES))
     print(
         f"{args.out}: {len(data['labels'])} blobs, {int(data['train'].sum())} clean "

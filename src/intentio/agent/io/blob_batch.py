@@ -1,0 +1,178 @@
+"""All blobs of an observation measured at once: the same features as
+:func:`intentio.agent.io.blob_features.blob_features` (the readable one-blob reference, which
+the tests compare against), computed for every blob in one pass.
+
+Per-blob numpy/scipy calls cost tens of microseconds each whatever the blob's size, and a
+view holds up to a dozen blobs; so the blobs' top-view grids are laid side by side on one
+canvas (each with an empty margin of two cells, which 3 x 3 morphology cannot bridge), every
+image operation runs once on the canvas, and per-blob sums, means and maxima are grouped
+reductions (``np.bincount``, ``np.maximum.reduceat``). Only the convex hull is per blob.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from .blob_features import CROSS, FEATURE_NAMES, SQUARE, convex_area, group_max
+from .segmentation import Segmentation
+
+FOOTPRINT_CELLS_PER_PIXEL = 1.25  # top-view cell >= 1.25 pixel footprints: few empty cells
+MARGIN = 2  # empty cells around each blob's grid
+
+
+@dataclass(frozen=True)
+class BlobMeasurements:
+    """Per-blob measurements (arrays of length n, one entry per classifiable blob)."""
+
+    labels: np.ndarray  # blob values in the label image
+    features: np.ndarray  # (n, len(FEATURE_NAMES))
+    centroid_px: np.ndarray  # (n, 2): column, row
+    table_xy: np.ndarray  # (n, 2): centre of the top-view footprint (m)
+    hue: np.ndarray  # circular mean hue (degrees), weighted by saturation
+    n_pixels: np.ndarray
+    clipped: np.ndarray  # bool: touches the image border
+    cells: np.ndarray  # top-view cell size per blob (m)
+
+    def __len__(self) -> int:
+        return int(self.labels.size)
+
+
+def _group_sums(group: np.ndarray, n: int, *weights: np.ndarray) -> list[np.ndarray]:
+    return [np.bincount(group, w, minlength=n) for w in weights]
+
+
+def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
+    """Measure every blob of ``seg`` whose seen area is at least ``min_area`` (m^2)."""
+    height, width = seg.labels.shape
+    flat_labels = seg.labels.ravel()
+    pixels = np.flatnonzero(flat_labels)
+    footprint = seg.depth.ravel()[pixels] / focal  # m per pixel
+    seen_area = np.bincount(flat_labels[pixels], footprint**2, minlength=seg.n_blobs + 1)
+    keep = np.flatnonzero(seen_area >= min_area)
+    keep = keep[keep > 0]
+    n = keep.size
+    empty = np.zeros((0, 2))
+    if n == 0:
+        return BlobMeasurements(
+            keep, np.zeros((0, len(FEATURE_NAMES))), empty, empty, *(np.zeros(0),) * 2,
+            np.zeros(0, bool), np.zeros(0)
+        )  # fmt: skip
+    remap = np.full(seg.n_blobs + 1, -1)
+    remap[keep] = np.arange(n)
+    blob = remap[flat_labels[pixels]]
+    chosen = blob >= 0
+    pixels, blob, footprint = pixels[chosen], blob[chosen], footprint[chosen]
+    rows, cols = np.divmod(pixels, width)
+    points = seg.points(rows, cols)
+    z = points[:, 2]
+    # group the pixels by blob (a radix sort of 16-bit keys)
+    order = np.argsort(blob.astype(np.int16), kind="stable")
+    blob, rows, cols, points, footprint = (a[order] for a in (blob, rows, cols, points, footprint))
+    z = points[:, 2]
+    count = np.bincount(blob, minlength=n)
+    start = np.r_[0, np.cumsum(count)[:-1]]
+    top = np.maximum.reduceat(z, start)
+    (footprint_sum,) = _group_sums(blob, n, footprint)
+    cell = np.maximum(min_cell, FOOTPRINT_CELLS_PER_PIXEL * footprint_sum / count)
+    origin = np.minimum.reduceat(points[:, :2], start, axis=0) - MARGIN * cell[:, None]
+    index = np.floor((points[:, :2] - origin[blob]) / cell[blob, None]).astype(np.intp)
+    extent = np.maximum.reduceat(index, start, axis=0) + MARGIN + 1  # (n, 2) grid shapes
+    offset = np.r_[0, np.cumsum(extent[:, 1])[:-1]]
+    canvas_shape = (int(extent[:, 0].max()), int(extent[:, 1].sum()))
+    column_owner = np.repeat(np.arange(n), extent[:, 1])
+    flat = index[:, 0] * canvas_shape[1] + index[:, 1] + offset[blob]
+    canvas = group_max(flat, z, canvas_shape[0] * canvas_shape[1]).reshape(canvas_shape)
+    seen = canvas > 0
+    occupied = ndimage.binary_closing(seen, structure=SQUARE, border_value=0) | seen
+    filler = ndimage.grey_dilation(canvas, size=(3, 3))
+    canvas = np.where(seen, canvas, np.where(occupied, filler, 0.0))
+
+    cells = np.flatnonzero(occupied)
+    ci, cj = np.divmod(cells, canvas_shape[1])
+    owner = column_owner[cj]
+    cj = cj - offset[owner]
+    h = canvas.ravel()[cells]
+    area, h_sum, plateau, si, sj, sii, sjj, sij = _group_sums(
+        owner, n, None, h, (h > 0.85 * top[owner]).astype(float), ci, cj, ci * ci, cj * cj,
+        ci * cj
+    )  # fmt: skip
+    filled = ndimage.binary_fill_holes(occupied)
+    filled_area = np.bincount(column_owner[np.flatnonzero(filled) % canvas_shape[1]], minlength=n)
+    hole_labels, n_hole_parts = ndimage.label(filled & ~occupied, structure=CROSS)
+    hole_owner = np.zeros(n_hole_parts + 1, dtype=np.intp)
+    hole_cells = np.flatnonzero(hole_labels)
+    hole_owner[hole_labels.ravel()[hole_cells]] = column_owner[hole_cells % canvas_shape[1]]
+    n_holes = np.bincount(hole_owner[1:], minlength=n)
+    distance = ndimage.distance_transform_edt(np.pad(occupied, 1))[1:-1, 1:-1].ravel()[cells]
+    thickness = 2.0 * group_max(owner, distance, n) * cell
+    rim = distance <= 1.5
+    rim_sum, rim_count = _group_sums(owner[rim], n, h[rim], None)
+
+    mi, mj = si / area, sj / area
+    a = sii / area - mi * mi + 1.0 / 12.0
+    c = sjj / area - mj * mj + 1.0 / 12.0
+    b = sij / area - mi * mj
+    half_gap = np.sqrt(((a - c) / 2.0) ** 2 + b * b)
+    major_var, minor_var = (a + c) / 2.0 + half_gap, (a + c) / 2.0 - half_gap
+    angle = 0.5 * np.arctan2(2.0 * b, a - c)
+    di, dj = ci - mi[owner], cj - mj[owner]
+    along = di * np.cos(angle)[owner] + dj * np.sin(angle)[owner]
+    across = -di * np.sin(angle)[owner] + dj * np.cos(angle)[owner]
+    spans = [
+        group_max(owner, p, n, empty=-np.inf) + group_max(owner, -p, n, empty=-np.inf) + 1.0
+        for p in (along, across)
+    ]
+    centre_i = np.clip(np.rint(mi).astype(int), 0, extent[:, 0] - 1)
+    centre_j = np.clip(np.rint(mj).astype(int), 0, extent[:, 1] - 1)
+    centre_h = canvas[centre_i, centre_j + offset]
+    edge = occupied & ~ndimage.binary_erosion(occupied, structure=CROSS)
+    edge_cells = np.flatnonzero(edge)
+    edge_owner = column_owner[edge_cells % canvas_shape[1]]
+    edge_order = np.argsort(edge_owner, kind="stable")
+    edge_i, edge_j = np.divmod(edge_cells[edge_order], canvas_shape[1])
+    bounds = np.r_[0, np.cumsum(np.bincount(edge_owner, minlength=n))]
+    hull = np.array(
+        [
+            convex_area(np.stack([edge_i[s:e], edge_j[s:e]], axis=1), area[k])
+            for k, (s, e) in enumerate(zip(bounds[:-1], bounds[1:]))
+        ]
+    )
+    minor_axis, major_axis = 4.0 * np.sqrt(minor_var), 4.0 * np.sqrt(major_var)
+    width_m = minor_axis * cell
+    values = {
+        "area": area * cell**2,
+        "height": top,
+        "length": major_axis * cell,
+        "width": width_m,
+        "thickness": thickness,
+        "height_per_width": top / np.maximum(width_m, cell),
+        "flatness": h_sum / area / top,
+        "plateau": plateau / area,
+        "rim_height": rim_sum / np.maximum(rim_count, 1) / top,
+        "hole": 1.0 - area / filled_area,
+        "euler": 1.0 - n_holes,
+        "solidity": area / np.maximum(hull, area),
+        "eccentricity": np.sqrt(np.maximum(0.0, 1.0 - minor_var / major_var)),
+        "box_fill": area / (spans[0] * spans[1]),
+        "centre_height": centre_h / top,
+    }
+    hue = np.radians(seg.hue.ravel()[pixels][order])
+    weight = seg.saturation.ravel()[pixels][order]
+    sin_sum, cos_sum, row_sum, col_sum = _group_sums(
+        blob, n, weight * np.sin(hue), weight * np.cos(hue), rows, cols
+    )
+    row_lo, col_lo = np.minimum.reduceat(rows, start), np.minimum.reduceat(cols, start)
+    row_hi, col_hi = np.maximum.reduceat(rows, start), np.maximum.reduceat(cols, start)
+    return BlobMeasurements(
+        labels=keep,
+        features=np.stack([values[name] for name in FEATURE_NAMES], axis=1),
+        centroid_px=np.stack([col_sum / count, row_sum / count], axis=1),
+        table_xy=origin + (np.stack([mi, mj], axis=1) + 0.5) * cell[:, None],
+        hue=np.degrees(np.arctan2(sin_sum, cos_sum)) % 360.0,
+        n_pixels=count,
+        clipped=(row_lo == 0) | (col_lo == 0) | (row_hi == height - 1) | (col_hi == width - 1),
+        cells=cell,
+    )
