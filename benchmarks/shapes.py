@@ -77,23 +77,23 @@ def accuracy(records) -> str:
 
 
 def costs(width: int, height: int) -> None:
-    """ms per render and per encode_observation on the Figure-1 scene."""
+    """Wall and CPU ms per render and per encode_observation on the Figure-1 scene."""
     world = World(load_scene(FIG1), width=width, height=height)
     obs = world.observe()
-    encode_observation(obs)
-    render, encode = [], []
+    features = encode_observation(obs)
+    samples: dict[str, list[float]] = {"render": [], "encode": []}
     for _ in range(30):
-        start = time.perf_counter()
-        obs = world.observe()
-        render.append(time.perf_counter() - start)
-        start = time.perf_counter()
-        encode_observation(obs)
-        encode.append(time.perf_counter() - start)
+        for name, call in (("render", world.observe), ("encode", lambda: encode_observation(obs))):
+            wall, cpu = time.perf_counter(), time.process_time()
+            call()
+            samples[name].append((time.perf_counter() - wall, time.process_time() - cpu))
     world.close()
-    print(
-        f"| {width}x{height} | {statistics.median(render) * 1e3:.2f} | "
-        f"{statistics.median(encode) * 1e3:.2f} |"
-    )
+    cells = [
+        f"{statistics.median(s[i] for s in samples[name]) * 1e3:.2f}"
+        for name in ("render", "encode")
+        for i in (0, 1)
+    ]
+    print(f"| {width}x{height} | {len(features.blobs)} | " + " | ".join(cells) + " |")
 
 
 def main() -> None:
@@ -101,7 +101,10 @@ def main() -> None:
     parser.add_argument("--passes", type=int, default=2, help="passes over 7 shapes x 8 colours")
     parser.add_argument("--width", type=int, default=256)
     parser.add_argument("--height", type=int, default=192)
+    parser.add_argument("--costs-only", action="store_true", help="skip the accuracy part")
     args = parser.parse_args()
+    if args.costs_only:
+        return print_costs()
     default_classifier()
     records: list = []
     start = time.perf_counter()
@@ -126,9 +129,17 @@ def main() -> None:
     wrong = [r for r in records if r[1] != r[2]]
     if wrong:
         print("\nerrors (view, truth, predicted, colour):", ", ".join(map(str, wrong[:20])))
-    print("\n## Cost per tick (Figure-1 scene, default view, median of 30)\n")
-    print("| resolution | ms per render (rgb + depth) | ms per encode_observation |")
-    print("|---|---:|---:|")
+    print_costs()
+
+
+def print_costs() -> None:
+    """The cost table at three camera resolutions."""
+    print("\n## Cost per tick (Figure-1 scene, default view, median of 30; CPU time is what")
+    print("the process itself used, robust to other jobs on the machine)\n")
+    print(
+        "| resolution | blobs | render wall ms | render CPU ms | encode wall ms | encode CPU ms |"
+    )
+    print("|---|---:|---:|---:|---:|---:|")
     for width, height in ((128, 96), (256, 192), (320, 240)):
         costs(width, height)
 

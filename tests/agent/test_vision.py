@@ -174,7 +174,8 @@ def test_features_of_all_blobs_at_once_equal_the_one_blob_reference(fixations):
     assert len(found) >= 2
     for k, label in enumerate(found.labels):
         rows, cols = np.nonzero(seg.labels == label)
-        reference, _ = blob_features(seg.points(rows, cols), found.cells[k])
+        sample = (rows % found.stride == 0) & (cols % found.stride == 0)
+        reference, _ = blob_features(seg.points(rows[sample], cols[sample]), found.cells[k])
         np.testing.assert_allclose(found.features[k], reference, rtol=1e-9, atol=1e-12)
 
 

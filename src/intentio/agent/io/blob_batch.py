@@ -6,7 +6,7 @@ Per-blob numpy/scipy calls cost tens of microseconds each whatever the blob's si
 view holds up to a dozen blobs; so the blobs' top-view grids are laid side by side on one
 canvas (each with an empty margin of two cells, which 3 x 3 morphology cannot bridge), every
 image operation runs once on the canvas, and per-blob sums, means and maxima are grouped
-reductions (``np.bincount``, ``np.maximum.reduceat``). Only the convex hull is per blob.
+reductions (``np.bincount``, ``np.maximum.reduceat``).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from .blob_features import CROSS, FEATURE_NAMES, SQUARE, convex_area, group_max
+from .blob_features import CROSS, FEATURE_NAMES, SQUARE, group_max
 from .segmentation import Segmentation
 
 FOOTPRINT_CELLS_PER_PIXEL = 1.25  # top-view cell >= 1.25 pixel footprints: few empty cells
@@ -35,6 +35,7 @@ class BlobMeasurements:
     n_pixels: np.ndarray
     clipped: np.ndarray  # bool: touches the image border
     cells: np.ndarray  # top-view cell size per blob (m)
+    stride: int = 1  # features use the pixels whose row and column are multiples of this
 
     def __len__(self) -> int:
         return int(self.labels.size)
@@ -57,8 +58,8 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     empty = np.zeros((0, 2))
     if n == 0:
         return BlobMeasurements(
-            keep, np.zeros((0, len(FEATURE_NAMES))), empty, empty, *(np.zeros(0),) * 2,
-            np.zeros(0, bool), np.zeros(0)
+            keep, np.zeros((0, len(FEATURE_NAMES))), empty, empty, np.zeros(0),
+            np.zeros(0, int), np.zeros(0, bool), np.zeros(0)
         )  # fmt: skip
     remap = np.full(seg.n_blobs + 1, -1)
     remap[keep] = np.arange(n)
@@ -66,17 +67,30 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     chosen = blob >= 0
     pixels, blob, footprint = pixels[chosen], blob[chosen], footprint[chosen]
     rows, cols = np.divmod(pixels, width)
+    n_pixels, row_sum, col_sum = _group_sums(blob, n, None, rows, cols)
+    boxes = ndimage.find_objects(seg.labels)
+    clipped = np.array(
+        [boxes[k - 1][0].start == 0 or boxes[k - 1][1].start == 0
+         or boxes[k - 1][0].stop == height or boxes[k - 1][1].stop == width for k in keep]
+    )  # fmt: skip
+    # samples spaced as the top-view cells need: more pixels cost time and add nothing
+    stride = max(1, int(min_cell / (FOOTPRINT_CELLS_PER_PIXEL * float(footprint.mean()))))
+    if stride > 1:
+        sample = (rows % stride == 0) & (cols % stride == 0)
+        pixels, blob, footprint, rows, cols = (
+            a[sample] for a in (pixels, blob, footprint, rows, cols)
+        )
     points = seg.points(rows, cols)
-    z = points[:, 2]
-    # group the pixels by blob (a radix sort of 16-bit keys)
-    order = np.argsort(blob.astype(np.int16), kind="stable")
-    blob, rows, cols, points, footprint = (a[order] for a in (blob, rows, cols, points, footprint))
+    # group the samples by blob (a radix sort of 16-bit keys)
+    order = np.argsort(blob.astype(np.int16 if n < 2**15 else np.int32), kind="stable")
+    blob, pixels, points, footprint = (a[order] for a in (blob, pixels, points, footprint))
     z = points[:, 2]
     count = np.bincount(blob, minlength=n)
     start = np.r_[0, np.cumsum(count)[:-1]]
     top = np.maximum.reduceat(z, start)
     (footprint_sum,) = _group_sums(blob, n, footprint)
-    cell = np.maximum(min_cell, FOOTPRINT_CELLS_PER_PIXEL * footprint_sum / count)
+    spacing = stride * footprint_sum / count  # m between samples
+    cell = np.maximum(min_cell, FOOTPRINT_CELLS_PER_PIXEL * spacing)
     origin = np.minimum.reduceat(points[:, :2], start, axis=0) - MARGIN * cell[:, None]
     index = np.floor((points[:, :2] - origin[blob]) / cell[blob, None]).astype(np.intp)
     extent = np.maximum.reduceat(index, start, axis=0) + MARGIN + 1  # (n, 2) grid shapes
@@ -128,18 +142,6 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     centre_i = np.clip(np.rint(mi).astype(int), 0, extent[:, 0] - 1)
     centre_j = np.clip(np.rint(mj).astype(int), 0, extent[:, 1] - 1)
     centre_h = canvas[centre_i, centre_j + offset]
-    edge = occupied & ~ndimage.binary_erosion(occupied, structure=CROSS)
-    edge_cells = np.flatnonzero(edge)
-    edge_owner = column_owner[edge_cells % canvas_shape[1]]
-    edge_order = np.argsort(edge_owner, kind="stable")
-    edge_i, edge_j = np.divmod(edge_cells[edge_order], canvas_shape[1])
-    bounds = np.r_[0, np.cumsum(np.bincount(edge_owner, minlength=n))]
-    hull = np.array(
-        [
-            convex_area(np.stack([edge_i[s:e], edge_j[s:e]], axis=1), area[k])
-            for k, (s, e) in enumerate(zip(bounds[:-1], bounds[1:]))
-        ]
-    )
     minor_axis, major_axis = 4.0 * np.sqrt(minor_var), 4.0 * np.sqrt(major_var)
     width_m = minor_axis * cell
     values = {
@@ -154,25 +156,21 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
         "rim_height": rim_sum / np.maximum(rim_count, 1) / top,
         "hole": 1.0 - area / filled_area,
         "euler": 1.0 - n_holes,
-        "solidity": area / np.maximum(hull, area),
         "eccentricity": np.sqrt(np.maximum(0.0, 1.0 - minor_var / major_var)),
         "box_fill": area / (spans[0] * spans[1]),
         "centre_height": centre_h / top,
     }
-    hue = np.radians(seg.hue.ravel()[pixels][order])
-    weight = seg.saturation.ravel()[pixels][order]
-    sin_sum, cos_sum, row_sum, col_sum = _group_sums(
-        blob, n, weight * np.sin(hue), weight * np.cos(hue), rows, cols
-    )
-    row_lo, col_lo = np.minimum.reduceat(rows, start), np.minimum.reduceat(cols, start)
-    row_hi, col_hi = np.maximum.reduceat(rows, start), np.maximum.reduceat(cols, start)
+    hue = np.radians(seg.hue.ravel()[pixels])
+    weight = seg.saturation.ravel()[pixels]
+    sin_sum, cos_sum = _group_sums(blob, n, weight * np.sin(hue), weight * np.cos(hue))
     return BlobMeasurements(
         labels=keep,
         features=np.stack([values[name] for name in FEATURE_NAMES], axis=1),
-        centroid_px=np.stack([col_sum / count, row_sum / count], axis=1),
+        centroid_px=np.stack([col_sum / n_pixels, row_sum / n_pixels], axis=1),
         table_xy=origin + (np.stack([mi, mj], axis=1) + 0.5) * cell[:, None],
         hue=np.degrees(np.arctan2(sin_sum, cos_sum)) % 360.0,
-        n_pixels=count,
-        clipped=(row_lo == 0) | (col_lo == 0) | (row_hi == height - 1) | (col_hi == width - 1),
+        n_pixels=n_pixels.astype(int),
+        clipped=clipped,
         cells=cell,
+        stride=stride,
     )

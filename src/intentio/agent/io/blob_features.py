@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
-from scipy.spatial import ConvexHull
 
 # one entry per feature: the name and what it tells apart
 FEATURES: dict[str, str] = {
@@ -29,7 +28,6 @@ FEATURES: dict[str, str] = {
     "rim_height": "mean height at the footprint edge over the top height: dome and tube low",
     "hole": "fraction of the filled footprint that is a hole: the donut",
     "euler": "Euler number of the footprint: 0 with one hole",
-    "solidity": "footprint over its convex hull: banana and donut low",
     "eccentricity": "of the footprint's ellipse: block and banana high",
     "box_fill": "footprint over its oriented bounding box: square 1, disc 0.79, arc low",
     "centre_height": "height at the footprint's centroid over the top height: 0 in a hole/arc",
@@ -77,21 +75,14 @@ def top_view(points: np.ndarray, cell: float) -> TopView:
     return TopView(height, occupied, cell, origin)
 
 
-def convex_area(edge_cells: np.ndarray, area: float) -> float:
-    """Area (in cells) of the convex hull of the squares of a footprint's edge cells (K, 2)."""
-    corners = edge_cells[:, None, :] + np.array([[0, 0], [0, 1], [1, 0], [1, 1]])
-    try:
-        return float(ConvexHull(corners.reshape(-1, 2)).volume)  # a 2-D volume is an area
-    except (RuntimeError, ValueError):  # QhullError (a RuntimeError): a degenerate line of cells
-        return float(area)
-
-
 def blob_features(points: np.ndarray, cell: float) -> tuple[np.ndarray, TopView]:
     """The feature vector (order of FEATURE_NAMES) of a blob's table-frame points (N, 3).
 
-    Shape descriptors come from numpy moments, scipy's convex hull and ndimage on the small
-    top-view grid (the same quantities as scikit-image's ``regionprops``, at a tenth of its
-    cost per blob)."""
+    Shape descriptors come from numpy moments and ndimage on the small top-view grid (the
+    quantities of scikit-image's ``regionprops``, at a fraction of its cost). Solidity (convex
+    hull) was dropped: grouped cross-validation on the training data showed no loss without
+    it (box_fill, hole and centre_height carry the banana and the donut), and it was the one
+    per-blob call left."""
     view = top_view(points, cell)
     occupied, height = view.occupied, view.height
     top = float(points[:, 2].max())  # renders have no stray depth pixels
@@ -108,7 +99,6 @@ def blob_features(points: np.ndarray, cell: float) -> tuple[np.ndarray, TopView]
     eigen, axes = np.linalg.eigh(centred.T @ centred / area_cells + np.eye(2) / 12.0)
     minor, major = 4.0 * np.sqrt(eigen)
     spans = np.ptp(centred @ axes, axis=0) + 1.0
-    edge = np.argwhere(occupied & ~ndimage.binary_erosion(occupied, structure=CROSS))
     ci, cj = np.clip(np.rint(centre).astype(int), 0, np.array(occupied.shape) - 1)
     width = minor * cell
     values = {
@@ -123,7 +113,6 @@ def blob_features(points: np.ndarray, cell: float) -> tuple[np.ndarray, TopView]
         "rim_height": float(height[rim].mean()) / top,
         "hole": 1.0 - area_cells / float(filled.sum()),
         "euler": float(1 - n_holes),  # of a connected footprint
-        "solidity": area_cells / max(convex_area(edge, area_cells), area_cells),
         "eccentricity": float(np.sqrt(max(0.0, 1.0 - eigen[0] / eigen[1]))),
         "box_fill": area_cells / float(np.prod(spans)),
         "centre_height": float(height[ci, cj]) / top,
