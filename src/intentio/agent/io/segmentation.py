@@ -27,8 +27,8 @@ class Segmentation:
     labels: np.ndarray  # int32: blob index 1..n_blobs, 0 = no blob
     n_blobs: int
     height: np.ndarray  # float32 m above the table top; 0 on the table, the floor, the robot
-    hue: np.ndarray  # float32 degrees 0..360
-    saturation: np.ndarray  # float32 0..1
+    hue: np.ndarray  # float32 degrees 0..360 (0 at or below the table plane)
+    saturation: np.ndarray  # float32 0..1 (0 at or below the table plane)
     depth: np.ndarray  # float32 metres along the optical axis
     rays: np.ndarray  # (H, W, 3) camera-frame direction of each pixel per metre of depth
     rotation: np.ndarray  # camera orientation (columns: x right, y up, z backward)
@@ -54,8 +54,8 @@ def _camera_rays(intrinsics: Intrinsics) -> np.ndarray:
 
 
 def hue_saturation_value(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """HSV of an 8-bit RGB image (hue in degrees), as skimage's ``rgb2hsv`` but in float32
-    on whole arrays (about 10x faster, which the per-tick budget needs)."""
+    """HSV of 8-bit RGB pixels (..., 3) (hue in degrees), as skimage's ``rgb2hsv`` but in
+    float32 on whole arrays (about 10x faster, which the per-tick budget needs)."""
     r, g, b = np.moveaxis(rgb, -1, 0).astype(np.float32)  # contiguous planes: fast
     value = np.maximum(np.maximum(r, g), b)
     chroma = value - np.minimum(np.minimum(r, g), b)
@@ -107,12 +107,14 @@ def segment(obs: Observation, params: VisionParameters | None = None) -> Segment
     origin = np.asarray(obs.camera_pose.position, dtype=np.float64)
     rays = _camera_rays(obs.intrinsics)
     z = np.float32(origin[2]) + (rays @ rotation[2].astype(np.float32)) * depth
-    hue, saturation, value = hue_saturation_value(obs.rgb)
-    foreground = (
-        (z > params.foreground_height)
-        & (saturation > params.min_saturation)
-        & (value > params.min_value)
-    )
+    # colour only where depth says "above the table" (a fraction of the image): half the cost
+    above = np.flatnonzero(z > params.foreground_height)
+    hue = np.zeros(depth.shape, dtype=np.float32)
+    saturation = np.zeros(depth.shape, dtype=np.float32)
+    h, sat, value = hue_saturation_value(obs.rgb.reshape(-1, 3)[above])
+    hue.ravel()[above], saturation.ravel()[above] = h, sat
+    foreground = np.zeros(depth.shape, dtype=bool)
+    foreground.ravel()[above] = (sat > params.min_saturation) & (value > params.min_value)
     height = np.where(foreground, z, np.float32(0.0)).astype(np.float32)
     cut = foreground & ~_edges(depth, hue, params)
     labels, n_blobs = label(cut, connectivity=1, return_num=True)
