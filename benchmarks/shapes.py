@@ -44,19 +44,22 @@ def layouts(passes: int) -> list:
 
 
 def evaluate(world: World, obs, kind: str, records: list) -> None:
-    """Append (kind, true shape, predicted shape or 'none', colour) of objects in view."""
+    """Append (kind, true shape, predicted shape or 'none', colour, hidden by the robot) of
+    the objects in view."""
     labelled = label_view(world, obs)
     probabilities = default_classifier().predict_proba(labelled.measured.features)
     for k, obj in enumerate(world.scene.objects):
         if labelled.visible[k] < MIN_PIXELS or k in labelled.at_border:
             continue
         mine = np.flatnonzero(labelled.owner == k)
+        occluded = False
         if mine.size == 0:
             predicted = "none"
         else:
             best = mine[np.argmax(labelled.completeness[mine])]
             predicted = SHAPES[int(np.argmax(probabilities[best]))]
-        records.append((kind, obj.shape, predicted, obj.color))
+            occluded = bool(labelled.measured.occluded[best])
+        records.append((kind, obj.shape, predicted, obj.color, occluded))
 
 
 def confusion(records) -> None:
@@ -126,9 +129,14 @@ def main() -> None:
     for kind in ("default", "quadrant", "fixation"):
         print(f"| {kind} | {accuracy([r for r in records if r[0] == kind])} |")
     print(f"| all | {accuracy(records)} |")
+    free = [r for r in records if not r[4]]
+    print(f"| all, not partly hidden by the robot | {accuracy(free)} |")
     wrong = [r for r in records if r[1] != r[2]]
     if wrong:
-        print("\nerrors (view, truth, predicted, colour):", ", ".join(map(str, wrong[:20])))
+        print(
+            "\nerrors (view, truth, predicted, colour, partly hidden by the robot):",
+            ", ".join(map(str, wrong[:20])),
+        )
     print_costs()
 
 

@@ -150,6 +150,18 @@ def test_empty_table_has_no_saliency_and_the_robot_is_ignored():
     assert np.all(np.abs(table[:, 0]) <= 0.31) and np.all(np.abs(table[:, 1]) <= 0.26)
 
 
+def test_objects_partly_hidden_by_the_robot_are_flagged():
+    scene = parse_scene_text(
+        "objects: [{shape: cube, color: blue, position: [0.24, -0.2]},"
+        " {shape: sphere, color: red, position: [0.1, -0.1]}]"
+    )
+    world = World(scene, width=SIZE[0], height=SIZE[1])
+    obs = look(world, (0.24, -0.2, 0.0))  # the cube stands behind the gripper's finger
+    world.close()
+    flags = {b.shape: b.occluded for b in classify_blobs(obs)}
+    assert flags == {"cube": True, "sphere": False}
+
+
 def test_shape_accuracy_on_held_out_layouts():
     hits = total = 0
     for seed in TEST_SEEDS[:4]:
@@ -217,3 +229,21 @@ def test_bad_inputs_are_named():
 
 def test_every_palette_colour_is_covered():
     assert sorted(c for _, c, _ in ALL_COLOURS) == sorted(COLOURS)
+
+
+def test_shipped_training_data_is_reproduced_by_the_training_script():
+    from importlib import resources
+
+    from intentio.agent.io.train_shapes import collect, main
+
+    with resources.as_file(resources.files("intentio.agent.io") / "shape_features.npz") as path:
+        shipped = dict(np.load(path))
+    again = collect([0], tuple(int(v) for v in shipped["image_size"]))
+    mine = shipped["layouts"] == 0
+    assert mine.sum() == len(again["labels"]) > 0
+    np.testing.assert_array_equal(again["labels"], shipped["labels"][mine])
+    np.testing.assert_allclose(again["features"], shipped["features"][mine], rtol=1e-9)
+    assert tuple(shipped["feature_names"]) == FEATURE_NAMES
+    assert set(shipped["labels"][shipped["train"]]) == set(range(len(SHAPES)))
+    assert not set(shipped["layouts"].tolist()) & set(TEST_SEEDS)
+    assert main(["--seed", str(TEST_SEEDS[0]), "--layouts", "1", "--out", "/dev/null"]) == 2

@@ -34,6 +34,7 @@ class BlobMeasurements:
     hue: np.ndarray  # circular mean hue (degrees), weighted by saturation
     n_pixels: np.ndarray
     clipped: np.ndarray  # bool: touches the image border
+    occluded: np.ndarray  # bool: the robot hides part of it
     cells: np.ndarray  # top-view cell size per blob (m)
     stride: int = 1  # features use the pixels whose row and column are multiples of this
 
@@ -59,7 +60,7 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     if n == 0:
         return BlobMeasurements(
             keep, np.zeros((0, len(FEATURE_NAMES))), empty, empty, np.zeros(0),
-            np.zeros(0, int), np.zeros(0, bool), np.zeros(0)
+            np.zeros(0, int), np.zeros(0, bool), np.zeros(0, bool), np.zeros(0)
         )  # fmt: skip
     remap = np.full(seg.n_blobs + 1, -1)
     remap[keep] = np.arange(n)
@@ -73,6 +74,9 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
         [boxes[k - 1][0].start == 0 or boxes[k - 1][1].start == 0
          or boxes[k - 1][0].stop == height or boxes[k - 1][1].stop == width for k in keep]
     )  # fmt: skip
+    # the robot hides part of a blob that touches it (edge pixels belong to no blob: grow them)
+    hidden = ndimage.binary_dilation(seg.behind_robot, structure=CROSS).ravel()[pixels]
+    occluded = np.bincount(blob[hidden], minlength=n) > 0
     # samples spaced as the top-view cells need: more pixels cost time and add nothing
     stride = max(1, int(min_cell / (FOOTPRINT_CELLS_PER_PIXEL * float(footprint.mean()))))
     if stride > 1:
@@ -171,6 +175,7 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
         hue=np.degrees(np.arctan2(sin_sum, cos_sum)) % 360.0,
         n_pixels=n_pixels.astype(int),
         clipped=clipped,
+        occluded=occluded,
         cells=cell,
         stride=stride,
     )

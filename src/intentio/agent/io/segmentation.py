@@ -24,6 +24,7 @@ class Segmentation:
     """Pixel maps of one observation (H x W each)."""
 
     foreground: np.ndarray  # bool: object pixel (above the table and saturated)
+    behind_robot: np.ndarray  # bool: foreground pixel next to a nearer robot pixel
     labels: np.ndarray  # int32: blob index 1..n_blobs, 0 = no blob
     n_blobs: int
     height: np.ndarray  # float32 m above the table top; 0 on the table, the floor, the robot
@@ -73,20 +74,41 @@ def hue_saturation_value(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nd
     return hue, saturation, value * np.float32(1.0 / 255.0)
 
 
-def _edges(depth: np.ndarray, hue: np.ndarray, params: VisionParameters) -> np.ndarray:
-    """Pixels on the far or right/lower side of an occluding (depth) or colour (hue) edge with
-    a 4-neighbour; removing them splits touching or overlapping objects into their own blobs."""
+def _edges(
+    depth: np.ndarray, hue: np.ndarray, foreground: np.ndarray, params: VisionParameters
+) -> np.ndarray:
+    """Pixels on the far side of an occluding (depth) edge, or on the right/lower side of a
+    colour (hue) edge between two foreground pixels, with a 4-neighbour; removing them splits
+    touching or overlapping objects into their own blobs."""
     edges = np.zeros(depth.shape, dtype=bool)
     for axis in (0, 1):
-        d = np.diff(depth, axis=axis)
-        h = np.abs(np.diff(hue, axis=axis))
-        colour_edge = np.minimum(h, 360.0 - h) > params.hue_jump
         lead = [slice(None), slice(None)]
         trail = [slice(None), slice(None)]
         lead[axis], trail[axis] = slice(0, -1), slice(1, None)
-        edges[tuple(trail)] |= (d > params.depth_jump) | colour_edge  # second pixel is farther
-        edges[tuple(lead)] |= d < -params.depth_jump  # first pixel is farther
+        lead, trail = tuple(lead), tuple(trail)
+        d = depth[trail] - depth[lead]
+        h = np.abs(hue[trail] - hue[lead])
+        colour_edge = (np.minimum(h, 360.0 - h) > params.hue_jump) & foreground[lead]
+        edges[trail] |= (d > params.depth_jump) | colour_edge  # the second pixel is farther
+        edges[lead] |= d < -params.depth_jump  # the first pixel is farther
     return edges
+
+
+def _behind_robot(
+    depth: np.ndarray, robot: np.ndarray, foreground: np.ndarray, jump: float
+) -> np.ndarray:
+    """Foreground pixels with a 4-neighbour on the robot (above the table, not foreground)
+    that is nearer to the camera by more than ``jump``: the robot hides part of that object."""
+    out = np.zeros(depth.shape, dtype=bool)
+    for axis in (0, 1):
+        lead = [slice(None), slice(None)]
+        trail = [slice(None), slice(None)]
+        lead[axis], trail[axis] = slice(0, -1), slice(1, None)
+        lead, trail = tuple(lead), tuple(trail)
+        d = depth[trail] - depth[lead]
+        out[trail] |= foreground[trail] & robot[lead] & (d > jump)
+        out[lead] |= foreground[lead] & robot[trail] & (d < -jump)
+    return out
 
 
 def segment(obs: Observation, params: VisionParameters | None = None) -> Segmentation:
@@ -116,10 +138,13 @@ def segment(obs: Observation, params: VisionParameters | None = None) -> Segment
     foreground = np.zeros(depth.shape, dtype=bool)
     foreground.ravel()[above] = (sat > params.min_saturation) & (value > params.min_value)
     height = np.where(foreground, z, np.float32(0.0)).astype(np.float32)
-    cut = foreground & ~_edges(depth, hue, params)
+    cut = foreground & ~_edges(depth, hue, foreground, params)
+    robot = np.zeros(depth.shape, dtype=bool)
+    robot.ravel()[above] = ~foreground.ravel()[above]  # above the table and grey
     labels, n_blobs = label(cut, connectivity=1, return_num=True)
     return Segmentation(
         foreground=foreground,
+        behind_robot=_behind_robot(depth, robot, foreground, params.depth_jump),
         labels=labels.astype(np.int32, copy=False),
         n_blobs=int(n_blobs),
         height=height,

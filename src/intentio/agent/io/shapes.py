@@ -39,6 +39,7 @@ class Blob:
     hue: float  # circular mean hue (degrees), weighted by saturation
     n_pixels: int
     clipped: bool  # touches the image border: partly out of view
+    occluded: bool  # the robot hides part of it (its shape is less certain)
     features: np.ndarray = field(repr=False)  # in the order of blob_features.FEATURE_NAMES
     probabilities: np.ndarray = field(repr=False)  # per shape, in the order of world.SHAPES
 
@@ -143,6 +144,7 @@ def blobs_of_segmentation(
             hue=float(found.hue[k]),
             n_pixels=int(found.n_pixels[k]),
             clipped=bool(found.clipped[k]),
+            occluded=bool(found.occluded[k]),
             features=found.features[k],
             probabilities=probabilities[k],
         )
