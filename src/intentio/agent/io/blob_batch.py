@@ -74,9 +74,16 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
         [boxes[k - 1][0].start == 0 or boxes[k - 1][1].start == 0
          or boxes[k - 1][0].stop == height or boxes[k - 1][1].stop == width for k in keep]
     )  # fmt: skip
-    # the robot hides part of a blob that touches it (edge pixels belong to no blob: grow them)
-    hidden = ndimage.binary_dilation(seg.behind_robot, structure=CROSS).ravel()[pixels]
-    occluded = np.bincount(blob[hidden], minlength=n) > 0
+    # the robot hides part of a blob next to it (edge pixels belong to no blob: look around)
+    hidden_rows, hidden_cols = np.nonzero(seg.behind_robot)
+    near = [
+        seg.labels[
+            np.clip(hidden_rows + dr, 0, height - 1), np.clip(hidden_cols + dc, 0, width - 1)
+        ]
+        for dr, dc in ((0, 0), (1, 0), (-1, 0), (0, 1), (0, -1))
+    ]
+    hidden = remap[np.concatenate(near)]
+    occluded = np.bincount(hidden[hidden >= 0], minlength=n) > 0
     # samples spaced as the top-view cells need: more pixels cost time and add nothing
     stride = max(1, int(min_cell / (FOOTPRINT_CELLS_PER_PIXEL * float(footprint.mean()))))
     if stride > 1:

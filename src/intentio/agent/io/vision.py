@@ -37,7 +37,8 @@ class RetinalFeatures:
     # table top (0 on the table/outside)
     shape: np.ndarray  # (rows, cols, n_shapes) class probabilities of the blobs covering the
     # cell, weighted by the fraction of the cell they cover (so inside a blob it is that
-    # blob's probability; 0 where no object); order = intentio.world.palette.SHAPES
+    # blob's probability; 0 where no object and on fragments smaller than
+    # VisionParameters.min_blob_area); order = intentio.world.palette.SHAPES
     table_xy: np.ndarray  # (rows, cols, 2) table-frame x, y (metres) of the surface seen at
     # the cell centre (NaN where the ray misses the table/objects: floor, robot)
     blobs: tuple[Blob, ...] = ()  # the measured and classified blobs (for reports and tests)
