@@ -111,6 +111,7 @@ def test_height_matches_the_true_top(fixations):
         true_top = 2.0 * state.position[2]  # objects rest on the table
         assert abs(features.height[cells_of(blob, obs, features)].max() - true_top) < 0.01
         assert abs(blob.height - true_top) < 0.01, state.name
+        assert np.all(features.blob_height[cells_of(blob, obs, features)] == blob.height)
 
 
 def test_table_location_of_objects(fixations):
@@ -146,6 +147,7 @@ def test_empty_table_has_no_saliency_and_the_robot_is_ignored():
     assert features.saliency.max() == 0.0
     assert features.hue.max() == 0.0 and features.height.max() == 0.0
     assert features.shape.max() == 0.0 and features.blobs == ()
+    assert features.blob_height.max() == 0.0
     table = features.table_xy[np.isfinite(features.table_xy[..., 0])]
     assert np.all(np.abs(table[:, 0]) <= 0.31) and np.all(np.abs(table[:, 1]) <= 0.26)
 

@@ -43,6 +43,8 @@ class RetinalFeatures:
     # the cell centre (NaN where the ray misses the table/objects: floor, robot)
     blobs: tuple[Blob, ...] = ()  # the measured and classified blobs (for reports and tests)
     labels: np.ndarray | None = None  # (H, W) blob label image at camera resolution
+    blob_height: np.ndarray | None = None  # (rows, cols) top (m) of the classified blob that
+    # covers most of the cell, 0 where none: one height per object, for the attended height
 
 
 @lru_cache(maxsize=8)
@@ -70,17 +72,22 @@ def _pool_hue(seg: Segmentation, cell, counts, fg, n_hue: int) -> np.ndarray:
     return np.clip(total.reshape(counts.size, n_hue) / counts[:, None], 0.0, 1.0)
 
 
-def _pool_shape(seg: Segmentation, blobs, cell, counts) -> np.ndarray:
+def _pool_blobs(seg: Segmentation, blobs, cell, counts) -> tuple[np.ndarray, np.ndarray]:
+    """Coverage-weighted shape probabilities and the top height of the blob covering most of
+    each cell."""
     table = np.zeros((seg.n_blobs + 1, len(SHAPES)))
+    tops = np.zeros(seg.n_blobs + 1)
     for blob in blobs:
         table[blob.label] = blob.probabilities
+        tops[blob.label] = blob.height
     labels = seg.labels.ravel()
     inside = np.flatnonzero(labels)
     cover = np.bincount(
         cell[inside] * (seg.n_blobs + 1) + labels[inside],
         minlength=counts.size * (seg.n_blobs + 1),
     ).reshape(counts.size, seg.n_blobs + 1)
-    return cover @ table / counts[:, None]
+    cover[:, 0] = 0  # no blob
+    return cover @ table / counts[:, None], tops[np.argmax(cover, axis=1)]
 
 
 def _table_xy(seg: Segmentation, rows: int, cols: int, params: VisionParameters) -> np.ndarray:
@@ -122,12 +129,14 @@ def encode_observation(
         top = seg.height.reshape(rows, height // rows, cols, width // cols).max(axis=(1, 3))
     else:
         top = group_max(cell[fg], seg.height.ravel()[fg], counts.size)
+    shape, blob_top = _pool_blobs(seg, blobs, cell, counts)
     return RetinalFeatures(
         hue=_pool_hue(seg, cell, counts, fg, n_hue).reshape(rows, cols, n_hue),
         saliency=saliency.reshape(rows, cols),
         height=top.reshape(rows, cols),
-        shape=_pool_shape(seg, blobs, cell, counts).reshape(rows, cols, len(SHAPES)),
+        shape=shape.reshape(rows, cols, len(SHAPES)),
         table_xy=_table_xy(seg, rows, cols, params),
         blobs=tuple(blobs),
         labels=seg.labels,
+        blob_height=blob_top.reshape(rows, cols),
     )
