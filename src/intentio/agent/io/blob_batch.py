@@ -88,6 +88,7 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     stride = max(1, int(min_cell / (FOOTPRINT_CELLS_PER_PIXEL * float(footprint.mean()))))
     if stride > 1:
         sample = (rows % stride == 0) & (cols % stride == 0)
+        sample |= (np.bincount(blob[sample], minlength=n) == 0)[blob]  # thin slivers: all
         pixels, blob, footprint, rows, cols = (
             a[sample] for a in (pixels, blob, footprint, rows, cols)
         )
