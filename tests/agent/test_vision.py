@@ -119,9 +119,10 @@ def test_table_location_of_objects(fixations):
         blob = blob_of(state, obs, features)
         assert math.dist(blob.table_xy, state.position[:2]) < 0.015, state.name
         row, col = centroid_cell(blob.centroid_px, obs)
+        assert math.dist(features.object_xy[row, col], state.position[:2]) < 0.015, state.name
         seen = features.table_xy[row, col]
         # the surface seen at the blob's centre: on the object, within its footprint
-        assert math.dist(seen, state.position[:2]) < 0.04, (state.name, seen)
+        assert math.dist(seen, state.position[:2]) < 0.035, (state.name, seen)
 
 
 def test_shapes_of_fixated_objects(fixations):
@@ -148,6 +149,7 @@ def test_empty_table_has_no_saliency_and_the_robot_is_ignored():
     assert features.hue.max() == 0.0 and features.height.max() == 0.0
     assert features.shape.max() == 0.0 and features.blobs == ()
     assert features.blob_height.max() == 0.0
+    np.testing.assert_array_equal(features.object_xy, features.table_xy)  # NaN == NaN here
     table = features.table_xy[np.isfinite(features.table_xy[..., 0])]
     assert np.all(np.abs(table[:, 0]) <= 0.31) and np.all(np.abs(table[:, 1]) <= 0.26)
 

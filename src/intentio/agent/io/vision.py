@@ -45,6 +45,9 @@ class RetinalFeatures:
     labels: np.ndarray | None = None  # (H, W) blob label image at camera resolution
     blob_height: np.ndarray | None = None  # (rows, cols) top (m) of the classified blob that
     # covers most of the cell, 0 where none: one height per object, for the attended height
+    object_xy: np.ndarray | None = None  # (rows, cols, 2) table-frame centre of the footprint
+    # of the blob that covers most of the cell, else table_xy: where an object stands, for
+    # the scene memory (table_xy is the surface seen, ~2 cm towards the camera on a cube)
 
 
 @lru_cache(maxsize=8)
@@ -72,14 +75,16 @@ def _pool_hue(seg: Segmentation, cell, counts, fg, n_hue: int) -> np.ndarray:
     return np.clip(total.reshape(counts.size, n_hue) / counts[:, None], 0.0, 1.0)
 
 
-def _pool_blobs(seg: Segmentation, blobs, cell, counts) -> tuple[np.ndarray, np.ndarray]:
-    """Coverage-weighted shape probabilities and the top height of the blob covering most of
-    each cell."""
+def _pool_blobs(seg: Segmentation, blobs, cell, counts):
+    """Coverage-weighted shape probabilities; top height and table-frame centre of the blob
+    covering most of each cell (0 and NaN where none)."""
     table = np.zeros((seg.n_blobs + 1, len(SHAPES)))
     tops = np.zeros(seg.n_blobs + 1)
+    centres = np.full((seg.n_blobs + 1, 2), np.nan)
     for blob in blobs:
         table[blob.label] = blob.probabilities
         tops[blob.label] = blob.height
+        centres[blob.label] = blob.table_xy
     labels = seg.labels.ravel()
     inside = np.flatnonzero(labels)
     cover = np.bincount(
@@ -87,7 +92,8 @@ def _pool_blobs(seg: Segmentation, blobs, cell, counts) -> tuple[np.ndarray, np.
         minlength=counts.size * (seg.n_blobs + 1),
     ).reshape(counts.size, seg.n_blobs + 1)
     cover[:, 0] = 0  # no blob
-    return cover @ table / counts[:, None], tops[np.argmax(cover, axis=1)]
+    dominant = np.argmax(cover, axis=1)
+    return cover @ table / counts[:, None], tops[dominant], centres[dominant]
 
 
 def _table_xy(seg: Segmentation, rows: int, cols: int, params: VisionParameters) -> np.ndarray:
@@ -129,14 +135,17 @@ def encode_observation(
         top = seg.height.reshape(rows, height // rows, cols, width // cols).max(axis=(1, 3))
     else:
         top = group_max(cell[fg], seg.height.ravel()[fg], counts.size)
-    shape, blob_top = _pool_blobs(seg, blobs, cell, counts)
+    shape, blob_top, blob_centre = _pool_blobs(seg, blobs, cell, counts)
+    table_xy = _table_xy(seg, rows, cols, params)
+    blob_centre = blob_centre.reshape(rows, cols, 2)
     return RetinalFeatures(
         hue=_pool_hue(seg, cell, counts, fg, n_hue).reshape(rows, cols, n_hue),
         saliency=saliency.reshape(rows, cols),
         height=top.reshape(rows, cols),
         shape=shape.reshape(rows, cols, len(SHAPES)),
-        table_xy=_table_xy(seg, rows, cols, params),
+        table_xy=table_xy,
         blobs=tuple(blobs),
         labels=seg.labels,
         blob_height=blob_top.reshape(rows, cols),
+        object_xy=np.where(np.isnan(blob_centre), table_xy, blob_centre),
     )
