@@ -16,9 +16,7 @@ from intentio.dft import (
     NeuralField,
 )
 
-REFERENCE = (
-    Path(__file__).resolve().parents[3] / "shared" / "reference" / "dft_crossframework_1d.json"
-)
+REFERENCE = Path(__file__).resolve().parent / "data" / "dft_crossframework_1d.json"
 SIGMOIDS = {
     "abssigmoid_b100": AbsSigmoid,
     "sigmoid_b100": ExpSigmoid,
@@ -27,7 +25,7 @@ SIGMOIDS = {
 
 
 def load_reference() -> dict:
-    """The reference file, from ``../shared`` next to the checkout."""
+    """The reference results of the public cross-framework study (kept in the repo)."""
     return json.loads(REFERENCE.read_text())
 
 

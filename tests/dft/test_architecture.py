@@ -14,7 +14,6 @@ from intentio.dft import (
     ExternalInput,
     GaussInput,
     GaussKernel,
-    KernelSizeError,
     NeuralField,
     ParameterError,
     Projection,
@@ -171,13 +170,39 @@ def test_negative_tau_is_refused_at_construction_and_before_a_run():
     assert arch.time == 0.0
 
 
-def test_kernel_wider_than_zero_bordered_field():
+@pytest.mark.parametrize("method", ["dense", "separable", "fft", "direct"])
+@pytest.mark.parametrize("border", ["zero", "cyclic"])
+def test_kernel_wider_than_the_field_acts_as_in_cedar(method, border):
+    """cedar's default 10x10 field has a 15-wide kernel: a zero border crops the full
+    convolution, a cyclic border wraps the kernel around as often as it needs (OpenCV's
+    BORDER_WRAP)."""
+    from intentio.dft.convolution import ConvolutionOperator
+
+    shape = (10,) if method == "dense" else (10, 7)
+    kernel = GaussKernel(1.0, sigmas=(3.0,) * len(shape))
+    rng = np.random.default_rng(3)
+    x = rng.random(shape)
+    dense, anchors = kernel.dense(), kernel.anchors()
+    expected = np.zeros(shape)
+    for index in np.ndindex(shape):  # y[i] = sum_r K[r] x[i - (r - anchor)], by hand
+        for r in np.ndindex(dense.shape):
+            j = [i - (rr - a) for i, rr, a in zip(index, r, anchors)]
+            if border == "cyclic":
+                j = [jj % n for jj, n in zip(j, shape)]
+            elif any(jj < 0 or jj >= n for jj, n in zip(j, shape)):
+                continue
+            expected[index] += dense[r] * x[tuple(j)]
+    op = ConvolutionOperator(shape, [kernel], (border,) * len(shape), method)
+    out = np.empty((1, *shape))
+    op.apply(x[None], out)
+    np.testing.assert_allclose(out[0], expected, atol=1e-12)
+
+
+def test_cedar_default_field_runs():
     arch = Architecture()
-    arch.add(NeuralField("small", sizes=(10,), lateral_kernels=[GaussKernel(1.0, sigmas=(4,))]))
-    with pytest.raises(KernelSizeError, match="small.*cyclic"):
-        arch.run(steps=1)
-    arch["small"].border = "cyclic"
-    arch.run(steps=1)  # fine with a cyclic border
+    arch.add(NeuralField("default", sizes=(10, 10), lateral_kernels=[GaussKernel(1.0, (3, 3))]))
+    arch.run(steps=5)
+    assert np.all(np.isfinite(arch["default"].activation))
 
 
 def test_unconnected_source_warns():

@@ -91,14 +91,9 @@ class ConvolutionOperator:
                     f"{owner}: a {k.dimensionality}-D {type(k).__name__} cannot act on a "
                     f"{self.ndim}-D field of shape {self.shape}; give it {self.ndim} sigmas/widths"
                 )
-            for d, (size, border) in enumerate(zip(k.sizes, borders)):
-                if border == "zero" and size > shape[d]:
-                    raise KernelSizeError(
-                        f"{owner}: {type(k).__name__} {k.sizes} is wider than the field "
-                        f"{self.shape} along dimension {d} ({size} > {shape[d]} samples) with a "
-                        "zero border; lower the kernel's sigma or limit, enlarge the field, or "
-                        "use border='cyclic'"
-                    )
+            # A kernel wider than the field is what cedar does with its default 10x10 field:
+            # every method below crops a zero border and wraps a cyclic one as often as needed
+            # (OpenCV's BORDER_WRAP does the same), so no size check is needed here.
         self.kernel, self.anchor = combine(self.kernels, self.ndim)
         if method == "auto":
             if all(s == 1 for s in self.kernel.shape):

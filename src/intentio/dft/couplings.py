@@ -289,7 +289,8 @@ class FieldConvolution(_ReadsElement):
 
 
 class ComponentMultiply(_ReadsElement):
-    """Multiply element-wise by another element's output (same shape, or a 0-D element)."""
+    """Multiply element-wise by another element's output. As in cedar, a 0-D (or single-sample)
+    operand is a scalar factor whichever side it is on: a node times a field is field-shaped."""
 
     parameters = ("other",)
     element_parameter = "other"
@@ -300,42 +301,66 @@ class ComponentMultiply(_ReadsElement):
     def output_shape(self, input_shape):
         return input_shape
 
+    def resolve_shape(self, input_shape, architecture):
+        other = self._resolve(architecture).shape
+        if _is_scalar(other) or other == input_shape:
+            return input_shape
+        if _is_scalar(input_shape):
+            return other
+        raise ShapeMismatchError(
+            f"ComponentMultiply: element '{self.other}' has shape {other} but the input has "
+            f"shape {input_shape}; multiply arrays of equal shape or by a node"
+        )
+
     def build(self, input_shape, architecture, dtype):
         other = self._resolve(architecture)
-        if other.shape not in ((), input_shape):
-            raise ShapeMismatchError(
-                f"ComponentMultiply: element '{self.other}' has shape {other.shape} but the input "
-                f"has shape {input_shape}; multiply arrays of equal shape or by a node"
-            )
-        buffer = np.empty(input_shape, dtype=dtype)
+        shape = self.resolve_shape(input_shape, architecture)
+        buffer = np.empty(shape, dtype=dtype)
+        flat_other = _is_scalar(other.shape) and other.shape != ()
+        flat_input = _is_scalar(input_shape) and input_shape != () and shape != input_shape
 
         def apply(x):
-            return np.multiply(x, other.output, out=buffer)
+            y = other.output.reshape(()) if flat_other else other.output
+            return np.multiply(x.reshape(()) if flat_input else x, y, out=buffer)
 
         return apply
 
 
+def _is_scalar(shape: tuple[int, ...]) -> bool:
+    """0-D, or a single sample (cedar's 1x1 matrices)."""
+    return int(np.prod(shape)) == 1
+
+
 class Flip(Coupling):
-    """Reverse the order of samples along ``dims`` (indices, or one bool per dimension)."""
+    """Reverse the order of samples along ``dims`` (indices, or one bool per dimension).
+
+    Given as flags (cedar's "flipped dimensions"), a flag for a dimension the input lacks is
+    ignored, as cedar does; given as indices, every index must exist.
+    """
 
     parameters = ("dims",)
 
     def __init__(self, dims: Sequence[int] | Sequence[bool] = (0,)) -> None:
         dims = tuple(dims)
-        if dims and all(isinstance(d, (bool, np.bool_)) for d in dims):
+        self.as_flags = bool(dims) and all(isinstance(d, (bool, np.bool_)) for d in dims)
+        if self.as_flags:
             dims = tuple(i for i, d in enumerate(dims) if d)
         self.dims = tuple(int(d) for d in dims)
 
+    def dims_for(self, ndim: int) -> tuple[int, ...]:
+        """The dimensions flipped in an ``ndim``-D input."""
+        if self.as_flags:
+            return tuple(d for d in self.dims if d < ndim)
+        if any(d < 0 or d >= ndim for d in self.dims):
+            raise ShapeMismatchError(f"Flip: dims {self.dims} do not exist in a {ndim}-D input")
+        return self.dims
+
     def output_shape(self, input_shape):
-        if any(d < 0 or d >= len(input_shape) for d in self.dims):
-            raise ShapeMismatchError(
-                f"Flip: dims {self.dims} do not exist in a {len(input_shape)}-D input {input_shape}"
-            )
+        self.dims_for(len(input_shape))
         return input_shape
 
     def build(self, input_shape, architecture, dtype):
-        self.output_shape(input_shape)
-        dims = self.dims
+        dims = self.dims_for(len(input_shape))
 
         def apply(x):
             return np.flip(x, axis=dims)

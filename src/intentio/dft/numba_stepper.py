@@ -388,13 +388,16 @@ class NumbaStepper:
             if isinstance(coupling, StaticGain):
                 p.op(k.SCALE, out, offset, n_out, floats=(coupling.gain,))
             elif isinstance(coupling, Flip):
-                order = np.flip(np.arange(size).reshape(shape), axis=coupling.dims)
+                order = np.flip(np.arange(size).reshape(shape), axis=coupling.dims_for(len(shape)))
                 p.op(k.GATHER, out, offset, n_out, p.index(order))
             elif isinstance(coupling, WeightMatrix):
                 p.op(k.MATVEC, out, offset, n_out, size, p.matrix(coupling.matrix))
             elif isinstance(coupling, ComponentMultiply):
                 other_off, other_size = self.f[coupling.other]
-                p.op(k.MULTIPLY, out, offset, n_out, other_off, int(other_size == 1))
+                if size == 1 and n_out > 1:  # a scalar times an array: the array leads
+                    p.op(k.MULTIPLY, out, other_off, n_out, offset, 1)
+                else:
+                    p.op(k.MULTIPLY, out, offset, n_out, other_off, int(other_size == 1))
             elif (
                 isinstance(coupling, Projection)
                 and size == 1

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -105,22 +107,28 @@ def _read_json(path: Path) -> Obj:
         raise CedarFormatError(
             f"{path}: not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})"
         ) from None
-    if not isinstance(root, Obj) or ("steps" not in root and "groups" not in root):
+    if not isinstance(root, Obj) or not any(k in root for k in ("steps", "groups", "networks")):
         raise CedarFormatError(
             f"{path}: not a cedar architecture (no 'steps' or 'groups' at the top level)"
         )
     return root
 
 
+TIME_UNITS = {"s": 1000.0, "ms": 1.0, "us": 1e-3}
+FAKE_DT_MODES = ("fake deltaT", "simulated")  # loop modes that integrate with a fixed fake step
+
+
 def _parse_time(text: str, where: str) -> float:
-    """'0.001 s' or '1 ms' -> milliseconds."""
-    parts = str(text).split()
+    """'0.001 s', '1 ms' or '1' -> milliseconds (cedar's time parameters default to ms)."""
+    match = re.fullmatch(r"\s*([-+0-9.eE]+)\s*([a-z]*)\s*", str(text))
     try:
-        value = float(parts[0])
-    except (ValueError, IndexError):
+        value = float(match.group(1)) if match else float("nan")
+    except ValueError:
+        value = float("nan")
+    if not math.isfinite(value):
         raise CedarFormatError(f"{where}: cannot read the time {text!r}") from None
-    unit = parts[1] if len(parts) > 1 else "s"
-    scale = {"s": 1000.0, "ms": 1.0, "us": 1e-3}.get(unit)
+    unit = match.group(2) or "ms"
+    scale = TIME_UNITS.get(unit)
     if scale is None:
         raise CedarFormatError(f"{where}: unknown time unit {unit!r} in {text!r}")
     return value * scale
@@ -131,6 +139,15 @@ def _split(endpoint: str, where: str) -> tuple[str, str]:
         raise CedarFormatError(f"{where}: connection end {endpoint!r} is not 'step.slot'")
     name, slot = endpoint.rsplit(".", 1)
     return name, slot
+
+
+def _groups(obj: Obj) -> list[tuple[str, Any]]:
+    pairs = []
+    for key in ("groups", "networks"):
+        groups = obj.get(key)
+        if isinstance(groups, Obj):
+            pairs.extend(groups.items())
+    return pairs
 
 
 def _collect(graph: Graph, obj: Obj, prefix: str, location: str) -> None:
@@ -147,25 +164,24 @@ def _collect(graph: Graph, obj: Obj, prefix: str, location: str) -> None:
             if name in graph.steps:
                 raise CedarFormatError(f"{graph.path}: two steps are named '{name}'")
             graph.steps[name] = Step(name, step_type, params, location)
-    groups = obj.get("groups")
     group_names = set()
-    if isinstance(groups, Obj):
-        for group_name, group in groups.items():
-            if not isinstance(group, Obj):
-                raise CedarFormatError(f"{graph.path}: group '{group_name}' is not an object")
-            group_names.add(group_name)
-            inner = f"{prefix}{group_name}."
-            connectors = group.get("connectors")
-            if isinstance(connectors, Obj):
-                for connector, is_input in connectors.items():
-                    graph.steps[inner + connector] = Step(
-                        inner + connector,
-                        "connector",
-                        Obj([("input", is_input)]),
-                        f"group '{prefix}{group_name}'",
-                        kind="connector",
-                    )
-            _collect(graph, group, inner, f"group '{prefix}{group_name}'")
+    # "networks" is the older name of "groups"; cedar still reads both
+    for group_name, group in _groups(obj):
+        if not isinstance(group, Obj):
+            raise CedarFormatError(f"{graph.path}: group '{group_name}' is not an object")
+        group_names.add(group_name)
+        inner = f"{prefix}{group_name}."
+        connectors = group.get("connectors")
+        if isinstance(connectors, Obj):
+            for connector, is_input in connectors.items():
+                graph.steps[inner + connector] = Step(
+                    inner + connector,
+                    "connector",
+                    Obj([("input", is_input)]),
+                    f"group '{prefix}{group_name}'",
+                    kind="connector",
+                )
+        _collect(graph, group, inner, f"group '{prefix}{group_name}'")
     for i, c in enumerate(obj.get("connections") or []):
         where = f"{graph.path}: {location}, connection {i}"
         if not isinstance(c, Obj) or "source" not in c or "target" not in c:
@@ -182,8 +198,23 @@ def _collect(graph: Graph, obj: Obj, prefix: str, location: str) -> None:
     if isinstance(triggers, Obj):
         for trigger_type, params in triggers.items():
             if trigger_type.endswith("LoopedTrigger") and isinstance(params, Obj):
-                where = f"{graph.path}: trigger '{params.get('name')}'"
-                dt = _parse_time(params.get("step size", "0.001 s"), where)
-                graph.triggers.append(f"{params.get('name')}: {dt:g} ms")
+                dt, how = _trigger_step(
+                    params, obj, f"{graph.path}: trigger '{params.get('name')}'"
+                )
+                graph.triggers.append(f"{params.get('name')}: {dt:g} ms{how}")
                 if graph.dt is None:
                     graph.dt = dt
+
+
+def _trigger_step(trigger: Obj, group: Obj, where: str) -> tuple[float, str]:
+    """The Euler step a LoopedTrigger sends, in ms, and how it was found. In the fake-deltaT
+    loop mode cedar integrates with the fake Euler step (or the group's simulation step), not
+    with the trigger's period."""
+    mode = str(trigger.get("loop mode", "Fixed"))
+    if mode in FAKE_DT_MODES:
+        for key, owner in (("fake Euler step size", trigger), ("simulation euler step", group)):
+            if key in owner:
+                return _parse_time(owner.get(key), f"{where} '{key}'"), f" ({mode}: {key})"
+    if "step size" not in trigger and "LoopTime" in trigger:  # cedar's oldest trigger format
+        return _parse_time(trigger.get("LoopTime"), f"{where} 'LoopTime'"), ""
+    return _parse_time(trigger.get("step size", "1 ms"), f"{where} 'step size'"), ""

@@ -8,6 +8,8 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..architecture import Architecture
 from ..couplings import ComponentMultiply, Coupling, FieldConvolution, Flip, StaticGain
 from ..element import Element
@@ -76,17 +78,11 @@ def _paths(
         if step.type == CONVOLUTION and dst_slot == "kernel":
             continue  # handled from the matrix side
         if step.type in MULTIPLY:
-            # the first operand in the file carries the product; the others must be elements
             operands = [(s, ss) for s, ss, d, _ in graph.edges if d == dst]
-            if operands[0] != (start, slot):
+            carrier = _product_carrier(graph, dst, operands, resolved)
+            if operands[carrier] != (start, slot):
                 continue
-            for other, other_slot in operands[1:]:
-                if other not in resolved or other_slot == "activation":
-                    raise CedarFormatError(
-                        f"{graph.path}: step '{dst}' multiplies by '{other}.{other_slot}'; "
-                        "every operand but the first must be a field's sigmoided activation or "
-                        "a source's output"
-                    )
+            for other, other_slot in operands[:carrier] + operands[carrier + 1 :]:
                 chain.append(ComponentMultiply(other))
             chain_coupling = None
         elif step.type == CONVOLUTION:
@@ -119,6 +115,31 @@ def _paths(
             coupling_of,
             sinks,
         )
+
+
+def _product_carrier(
+    graph: Graph, name: str, operands: list[tuple[str, str]], resolved: dict[str, Element]
+) -> int:
+    """Which operand of a ComponentMultiply carries the product along its path; every other
+    must be an element's output, read each step. cedar multiplies 0-D operands as scalars in
+    any order, so the carrier is the one that is not an element output, else the largest."""
+
+    def direct(operand: tuple[str, str]) -> bool:
+        source, slot = operand
+        return source in resolved and slot != "activation"
+
+    indirect = [i for i, o in enumerate(operands) if not direct(o)]
+    if len(indirect) > 1:
+        listing = ", ".join(f"'{s}.{ss}'" for s, ss in (operands[i] for i in indirect))
+        raise CedarFormatError(
+            f"{graph.path}: step '{name}' (ComponentMultiply) multiplies {listing}; at most one "
+            "operand may come through other processing steps or a field's 'activation' slot, "
+            "the others must be a field's sigmoided activation or a source's output"
+        )
+    if indirect:
+        return indirect[0]
+    sizes = [int(np.prod(resolved[s].shape)) for s, _ in operands]
+    return sizes.index(max(sizes))
 
 
 def _any_output_slot(graph: Graph, name: str, default: str) -> str:

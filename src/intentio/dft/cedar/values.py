@@ -208,10 +208,16 @@ def _coupling(step: Step, path: str) -> Coupling | None:
             border=_border(p.get("convolution"), where),
         )
     if step.type == FLIP:
-        return Flip(
-            (
-                _flag(p.get("flip first dimension", "true")),
-                _flag(p.get("flip second dimension", "true")),
-            )
-        )
+        return Flip(_flip_flags(p))
     return None  # Sum and connectors pass their input on
+
+
+def _flip_flags(p: Obj) -> tuple[bool, ...]:
+    """cedar's current "flipped dimensions" (one flag per dimension), else its legacy keys."""
+    flags = p.get("flipped dimensions")
+    if isinstance(flags, list):
+        return tuple(_flag(f) for f in flags)
+    return (
+        _flag(p.get("flip first dimension", "true")),
+        _flag(p.get("flip second dimension", "true")),
+    )

@@ -220,18 +220,9 @@ def _coupling_json(c: Coupling, name: str) -> tuple[str, dict, str, str]:
     if isinstance(c, ComponentMultiply):
         return MULTIPLY[0], {"name": name}, "operands", "product"
     if isinstance(c, Flip):
-        if any(d > 1 for d in c.dims):
-            raise CedarFormatError("cedar's Flip only flips the first two dimensions")
-        return (
-            FLIP,
-            {
-                "name": name,
-                "flip first dimension": "true" if 0 in c.dims else "false",
-                "flip second dimension": "true" if 1 in c.dims else "false",
-            },
-            "input",
-            "output",
-        )
+        count = max(2, max(c.dims, default=0) + 1)
+        flags = ["true" if d in c.dims else "false" for d in range(count)]
+        return FLIP, {"name": name, "flipped dimensions": flags}, "input", "output"
     raise CedarFormatError(f"coupling {type(c).__name__} has no cedar step type")
 
 

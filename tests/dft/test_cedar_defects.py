@@ -1,0 +1,126 @@
+"""Defects found with real cedar files, each on a small file that shows it (issue 11)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from cedar_files import Pairs, cedar_file, field, trigger
+
+from intentio.dft import load_cedar, save_cedar
+
+
+@pytest.mark.parametrize(
+    "step, expected",
+    [("1", 1.0), ("1 ms", 1.0), ("0.005 s", 5.0), ("20", 20.0), ("2.5e-3 s", 2.5)],
+)
+def test_trigger_step_without_unit_is_milliseconds(tmp_path, step, expected):
+    path = cedar_file(tmp_path, [field("f")], triggers=trigger(**{"step size": step}))
+    assert load_cedar(path).dt == expected
+
+
+def test_fake_delta_t_integrates_with_the_fake_euler_step(tmp_path):
+    params = {"step size": "0.001 s", "loop mode": "fake deltaT", "fake Euler step size": "0.02 s"}
+    arch = load_cedar(cedar_file(tmp_path, [field("f")], triggers=trigger(**params)))
+    assert arch.dt == 20.0 and "fake Euler step size" in arch.metadata["dt_from"]
+
+
+def test_fake_delta_t_without_its_own_step_uses_the_group_simulation_step(tmp_path):
+    params = {"step size": "1", "loop mode": "fake deltaT"}
+    path = cedar_file(
+        tmp_path,
+        [field("f")],
+        triggers=trigger(**params),
+        **{"simulation euler step": "10 ms"},
+    )
+    assert load_cedar(path).dt == 10.0
+
+
+def _flip_file(tmp_path, flags):
+    steps = [
+        (
+            "cedar.processing.sources.GaussInput",
+            {
+                "name": "g",
+                "dimensionality": "2",
+                "sizes": ["6", "5"],
+                "amplitude": "1",
+                "centers": ["1", "1"],
+                "sigma": ["0.7", "0.7"],
+            },
+        ),
+        ("cedar.processing.Flip", {"name": "flip", "flipped dimensions": flags}),
+        field("f", sizes=(6, 5), **{"resting level": "0", "time scale": "1"}),
+    ]
+    return cedar_file(
+        tmp_path, steps, [("g.Gauss input", "flip.input"), ("flip.output", "f.input")]
+    )
+
+
+@pytest.mark.parametrize("flags, row, col", [(["true", "false"], 4, 1), (["false", "true"], 1, 3)])
+def test_flip_reads_flipped_dimensions(tmp_path, flags, row, col):
+    arch = load_cedar(_flip_file(tmp_path, flags))
+    arch.run(steps=50)  # tau = dt: u follows its input
+    assert np.unravel_index(np.argmax(arch["f"].activation), (6, 5)) == (row, col)
+    out = save_cedar(arch, tmp_path / "back.json")
+    text = out.read_text()
+    assert '"flipped dimensions"' in text and "flip first dimension" not in text
+    again = load_cedar(out)
+    again.run(steps=50)
+    np.testing.assert_allclose(again["f"].activation, arch["f"].activation)
+
+
+def test_networks_key_is_read_as_groups(tmp_path):
+    network = {"steps": Pairs([field("inner")]), "connectors": ""}
+    path = cedar_file(tmp_path, [field("outer")], networks=Pairs([("net", network)]))
+    arch = load_cedar(path)
+    assert "net.inner" in arch and "outer" in arch
+
+
+def test_cedar_default_two_d_field_loads_and_runs(tmp_path):
+    kernel = Pairs(
+        [
+            (
+                "cedar.aux.kernel.Gauss",
+                {
+                    "dimensionality": "2",
+                    "amplitude": "1",
+                    "sigmas": ["3", "3"],
+                    "shifts": ["0", "0"],
+                    "limit": "5",
+                },
+            )
+        ]
+    )
+    step = field("new NeuralField", sizes=(10, 10), **{"lateral kernels": kernel})
+    arch = load_cedar(cedar_file(tmp_path, [step]))
+    arch.run(steps=10)
+    assert np.allclose(arch["new NeuralField"].activation, arch["new NeuralField"].activation[0, 0])
+
+
+@pytest.mark.parametrize("node_first", [True, False])
+def test_component_multiply_takes_a_node_as_scalar_in_any_order(tmp_path, node_first):
+    steps = [
+        (
+            "cedar.processing.sources.GaussInput",
+            {
+                "name": "g",
+                "dimensionality": "1",
+                "sizes": ["10"],
+                "amplitude": "2",
+                "centers": ["4"],
+                "sigma": ["1"],
+            },
+        ),
+        ("cedar.processing.sources.Boost", {"name": "b", "strength": "3"}),
+        ("cedar.processing.steps.ComponentMultiply", {"name": "m"}),
+        field("f", **{"resting level": "0", "time scale": "1"}),
+    ]
+    operands = [("b.boost", "m.operands"), ("g.Gauss input", "m.operands")]
+    if not node_first:
+        operands.reverse()
+    arch = load_cedar(cedar_file(tmp_path, steps, [*operands, ("m.product", "f.input")]))
+    arch.run(steps=30)
+    expected = 6.0 * np.exp(-0.5 * (np.arange(10) - 4.0) ** 2)
+    np.testing.assert_allclose(arch["f"].activation, expected, atol=1e-9)
