@@ -82,7 +82,7 @@ def _paths(
             carrier = _product_carrier(graph, dst, operands, resolved)
             if operands[carrier] != (start, slot):
                 continue
-            for other, other_slot in operands[:carrier] + operands[carrier + 1 :]:
+            for other, _ in operands[:carrier] + operands[carrier + 1 :]:
                 chain.append(ComponentMultiply(other))
             chain_coupling = None
         elif step.type == CONVOLUTION:
