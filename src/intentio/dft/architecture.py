@@ -166,6 +166,8 @@ class Architecture:
             except ShapeMismatchError as exc:
                 raise ShapeMismatchError(f"connection {connection.describe()}: {exc}") from None
             trail.append(f"{type(c).__name__} {shape}")
+        if connection.target.kind == "processing":
+            return  # it takes the shape of its inputs; checked when it is compiled
         target_shape = connection.target.shape if connection.slot == "input" else ()
         if shape != target_shape and shape != ():
             raise ShapeMismatchError(
@@ -277,6 +279,9 @@ class Architecture:
             element.validate()
         for connection in self._connections:
             self._check_shapes(connection)
+        for element in self._elements.values():
+            if element.kind == "processing":
+                element.shape  # noqa: B018 - raises if its inputs do not fit
         self._warn_unconnected()
         _limit_threads(self.blas_threads)
         if self.backend == "numba":
@@ -331,6 +336,8 @@ class Architecture:
                 element._activation[...] = element.initial_activation()
             if hasattr(element, "_output") and element.kind == "field":
                 element.sigmoid.apply(element._activation, out=element._output)
+            if element.kind == "processing":
+                element.reset()
         self.rng = np.random.Generator(np.random.SFC64(self.seed))
         self.step_count = self._step_base = 0
         self._time_base = 0.0

@@ -20,8 +20,6 @@ import numpy as np
 from .convolution import ConvolutionOperator
 from .couplings import (
     ComponentMultiply,
-    Convolution,
-    FieldConvolution,
     Flip,
     Projection,
     StaticGain,
@@ -30,6 +28,7 @@ from .couplings import (
 from .field import NeuralField
 from .memory import Preshape
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
+from .processing import Processing, ProcessingPlan, processing_order
 from .sigmoids import AbsSigmoid, ExpSigmoid
 from .sources import TimedBoost
 from .stepper import _group_key, _is_constant
@@ -37,7 +36,8 @@ from .stepper import _group_key, _is_constant
 if TYPE_CHECKING:
     from .architecture import Architecture
 
-NUMPY_ONLY = (Convolution, FieldConvolution)
+# couplings the interpreter runs; any other (convolutions, resizing, slicing...) is numpy code
+INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
 BLOCK = 64  # steps whose noise is drawn at once
 
 
@@ -66,8 +66,12 @@ class NumbaStepper:
                 by_key[_group_key(e)].append(e)
         self.groups = list(by_key.values())
         connections = architecture.connections
+        self.processing_steps = processing_order(architecture)
         numpy_chains = [
-            c for c in connections if any(isinstance(k, NUMPY_ONLY) for k in c.couplings)
+            c
+            for c in connections
+            if not isinstance(c.target, Processing)
+            and any(not isinstance(k, INTERPRETED) for k in c.couplings)
         ]
         needs_ext = {c.target.name for c in numpy_chains}
         self._lay_out(elements, needs_ext)
@@ -159,6 +163,9 @@ class NumbaStepper:
             s.prepare(architecture.time)
             value = np.asarray(s.output, dtype=float)
             self.f[s.name] = (p.alloc(value.size, value.ravel()), value.size)
+        for step in self.processing_steps:
+            size = int(np.prod(step.shape))
+            self.f[step.name] = (p.alloc(size, np.asarray(step.output).ravel()), size)
         self.program_constants(connections)
         self._lateral_ops, self._noise_of = lateral_ops, noise_of
 
@@ -229,7 +236,7 @@ class NumbaStepper:
         self.numpy_plans = []
         chains = []
         for c in connections:
-            if _is_constant(c) and c.slot == "input":
+            if (_is_constant(c) and c.slot == "input") or isinstance(c.target, Processing):
                 continue
             if c in numpy_chains:
                 self.numpy_plans.append(c)
@@ -316,7 +323,11 @@ class NumbaStepper:
             )
             for op, fo, eo, n, s in self.numpy_laterals
         ]
-        self.per_step = bool(self.numpy_laterals or self.numpy_closures)
+        self.processing = [
+            ProcessingPlan(step, architecture, np.float64, architecture.dt)
+            for step in self.processing_steps
+        ]
+        self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
         # noise rows for a block of steps, drawn at once (kept within ~L2 size)
         rows = max(1, min(BLOCK, 32768 // max(1, self.noise_size)))
         self.noise_buffer = np.empty((rows, max(1, self.noise_size)))
@@ -413,7 +424,7 @@ class NumbaStepper:
                 p.op(k.REDUCE_ALL, out, offset, size, mode[coupling.compression])
             elif isinstance(coupling, Projection):
                 out = self._projection(coupling, offset, shape, out_shape, out)
-            else:  # pragma: no cover - guarded by NUMPY_ONLY
+            else:  # pragma: no cover - guarded by INTERPRETED
                 raise TypeError(type(coupling).__name__)
             offset, size, shape = out, n_out, out_shape
         if c.slot == "peak detector":
@@ -487,7 +498,7 @@ class NumbaStepper:
                 object.__setattr__(e, "_output", self.view(self.f, e.name, e.sizes))
             elif isinstance(e, Preshape):
                 object.__setattr__(e, "_activation", self.view(self.u, e.name, e.sizes))
-            elif e.kind == "source":
+            elif e.kind in ("source", "processing"):
                 object.__setattr__(e, "_output", self.view(self.f, e.name, e.shape))
 
     # -- running ---------------------------------------------------------------------------
@@ -534,6 +545,8 @@ class NumbaStepper:
         arch.step_count += steps
 
     def _numpy_phase(self) -> None:
+        for plan in self.processing:
+            plan.run()
         for view in self.ext_views:
             view.fill(0.0)
         for operator, outputs, ext in self.lateral_views:

@@ -23,6 +23,7 @@ from .convolution import ConvolutionOperator
 from .couplings import StaticGain, WeightMatrix
 from .field import NeuralField
 from .memory import Preshape
+from .processing import Processing, ProcessingPlan, processing_order
 from .sigmoids import AbsSigmoid
 from .sources import ExternalInput
 
@@ -300,9 +301,14 @@ class NumpyStepper:
         for s in sources:
             s.prepare(architecture.time)
         self.timed_sources = [s for s in sources if s.time_dependent]
+        self.processing = [
+            ProcessingPlan(step, architecture, dtype, dt) for step in processing_order(architecture)
+        ]
         self.plans = []
         group_of = {f.name: g for g in self.groups for f in g.fields}
         for c in architecture.connections:
+            if isinstance(c.target, Processing):
+                continue  # gathered by its processing plan
             matrix = _self_connection_matrix(c) if c.read == "output" else None
             if matrix is not None and group_of[c.target.name].absorb_self_connection(matrix):
                 continue
@@ -336,11 +342,14 @@ class NumpyStepper:
             recorder.begin()
         groups, traces, plans, noise = self.groups, self.traces, self.plans, self.noise
         trace_inputs, timed, gates = self.trace_inputs, self.timed_sources, self.gates
+        processing = self.processing
         for _ in range(steps):
             if timed:
                 now = arch.time
                 for source in timed:
                     source.refresh(now)
+            for plan in processing:
+                plan.run()
             for group in groups:
                 group.begin()
             for buffer, constant in trace_inputs:
