@@ -29,7 +29,7 @@ from .field import NeuralField
 from .memory import Preshape
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
 from .processing import Processing, ProcessingPlan, processing_order
-from .sigmoids import AbsSigmoid, ExpSigmoid
+from .sigmoids import AbsSigmoid, ExpSigmoid, HeavisideSigmoid, SemiLinearSigmoid
 from .sources import TimedBoost
 from .stepper import _group_key, _is_constant
 
@@ -376,8 +376,12 @@ class NumbaStepper:
             kind = k.ABS_SIGMOID
         elif isinstance(s, ExpSigmoid):
             kind = k.EXP_SIGMOID
-        else:
+        elif isinstance(s, SemiLinearSigmoid):
+            kind = k.SEMILINEAR
+        elif isinstance(s, HeavisideSigmoid):
             kind = k.HEAVISIDE
+        else:  # pragma: no cover - every sigmoid of the engine has an op
+            raise TypeError(f"no interpreter op for {type(s).__name__}")
         inverse_beta = 1.0 / s.beta if s.beta else math.inf
         self.p.op(k.SIGMOID, f_off, u_off, size, kind, floats=(s.beta, s.threshold, inverse_beta))
 

@@ -99,3 +99,26 @@ class HeavisideSigmoid(Sigmoid):
             out = np.empty_like(u)
         np.greater(u, threshold, out=out)
         return out
+
+
+class SemiLinearSigmoid(Sigmoid):
+    """cedar's SemiLinearTransferFunction on arrays: ``theta + beta u`` where ``u >= theta``,
+    else ``theta`` (its matrix code scales ``u``, not ``u - theta``; defaults theta 0, beta 1).
+    """
+
+    cedar_name = "cedar.aux.math.SemiLinearTransferFunction"
+    cedar_aliases = ("cedar.aux.math.SemiLinearSigmoid",)
+
+    def __init__(self, beta: float = 1.0, threshold: float = 0.0) -> None:
+        super().__init__(beta, threshold)
+
+    def apply(self, u, out=None, beta=None, threshold=None, scratch=None):
+        beta = self.beta if beta is None else beta
+        threshold = self.threshold if threshold is None else threshold
+        if out is None:
+            out = np.empty_like(u)
+        below = u < threshold
+        np.multiply(u, beta, out=out)
+        out += threshold
+        np.copyto(out, np.broadcast_to(threshold, out.shape), where=below)
+        return out

@@ -10,7 +10,6 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import DFTError
-from ..sigmoids import AbsSigmoid, ExpSigmoid, HeavisideSigmoid
 
 
 class CedarFormatError(DFTError, ValueError):
@@ -23,36 +22,6 @@ class UnsupportedStepError(CedarFormatError):
     def __init__(self, message: str, steps: list[tuple[str, str, str]]) -> None:
         super().__init__(message)
         self.steps = steps  # (name, type, location)
-
-
-FIELD = "cedar.dynamics.NeuralField"
-PRESHAPE = "cedar.dynamics.Preshape"
-GAUSS_INPUT = "cedar.processing.sources.GaussInput"
-BOOST = "cedar.processing.sources.Boost"
-STATIC_GAIN = "cedar.processing.StaticGain"
-PROJECTION = "cedar.processing.Projection"
-CONVOLUTION = "cedar.processing.steps.Convolution"
-MULTIPLY = ("cedar.processing.ComponentMultiply", "cedar.processing.steps.ComponentMultiply")
-FLIP = "cedar.processing.Flip"
-SUM = "cedar.processing.steps.Sum"
-SIGMOIDS = {
-    "cedar.aux.math.AbsSigmoid": AbsSigmoid,
-    "cedar.aux.math.ExpSigmoid": ExpSigmoid,
-    "cedar.aux.math.HeavisideSigmoid": HeavisideSigmoid,
-}
-COMPRESSION_IN = {"SUM": "sum", "AVERAGE": "mean", "MAXIMUM": "max", "MINIMUM": "min"}
-COMPRESSION_OUT = {v: k for k, v in COMPRESSION_IN.items()}
-BORDERS_IN = {"Zero": "zero", "Cyclic": "cyclic"}
-BORDERS_OUT = {v: k for k, v in BORDERS_IN.items()}
-DYNAMIC = (FIELD, PRESHAPE)
-SOURCES = (GAUSS_INPUT, BOOST)
-PROCESSING = (STATIC_GAIN, PROJECTION, CONVOLUTION, FLIP, SUM, *MULTIPLY)
-OUTPUT_SLOTS = {
-    FIELD: ("activation", "sigmoided activation"),
-    PRESHAPE: ("activation",),
-    GAUSS_INPUT: ("Gauss input",),
-    BOOST: ("boost",),
-}
 
 
 class Obj:

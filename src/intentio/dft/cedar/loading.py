@@ -1,153 +1,135 @@
-"""From a cedar step graph to an Architecture: every path from a field or source through
-processing steps to a field becomes one connection with a chain of couplings."""
+"""From a cedar step graph to an Architecture.
+
+Elements are the steps the table calls dynamic or source, the processing steps that must see
+all their inputs at once, and placeholders for unsupported steps. Every path from an element
+through linear processing steps (and group connectors) to an element becomes one connection
+with the chain of couplings met on the way.
+"""
 
 from __future__ import annotations
 
 import os
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..architecture import Architecture
-from ..couplings import ComponentMultiply, Coupling, FieldConvolution, Flip, StaticGain
+from ..couplings import Coupling
 from ..element import Element
 from ..errors import DFTError
-from ..sources import ExternalInput
-from .format import (
-    CONVOLUTION,
-    DYNAMIC,
-    FIELD,
-    MULTIPLY,
-    OUTPUT_SLOTS,
-    PROCESSING,
-    SOURCES,
-    CedarFormatError,
-    Graph,
-    Obj,
-    UnsupportedStepError,
-    _collect,
-    _read_json,
-)
-from .values import _border, _coupling, _element
+from .format import CedarFormatError, Graph, Step, UnsupportedStepError, _collect, _read_json
+from .placeholders import add_placeholders
+from .steps import CedarStepType, lookup
 
 
 @dataclass
-class _Path:
-    """One route from a source element to a target, with the couplings met on the way."""
+class Route:
+    """One path from an element's output slot to an input slot of a target step."""
 
-    source: str
-    read: str
+    source: str  # step name
+    source_slot: str
     couplings: list[Coupling]
     target: str
     slot: str
 
 
-def _paths(
-    graph: Graph,
+@dataclass
+class Context:
+    """What the readers and routing hooks may ask about the file being loaded."""
+
+    path: str
+    graph: Graph
+    element_steps: set[str] = field(default_factory=set)
+    arriving: tuple[str, str] = ("", "")
+
+    def row(self, name: str) -> CedarStepType | None:
+        return lookup(self.graph.steps[name].type)
+
+    def operands(self, name: str, slot: str | None) -> list[tuple[str, str]]:
+        """(step, output slot) feeding ``name`` (on ``slot``, or on any slot)."""
+        return [(s, ss) for s, ss, d, ds in self.graph.edges if d == name and slot in (None, ds)]
+
+    def is_element_output(self, name: str, slot: str) -> bool:
+        """True when ``name.slot`` is an element's output (what couplings may read each step)."""
+        return name in self.element_steps and slot != "activation"
+
+    def multiply_carrier(self, name: str, operands: list[tuple[str, str]]) -> int | None:
+        """Which operand carries a product along its path (None: none can; see as_element)."""
+        indirect = [i for i, o in enumerate(operands) if not self.is_element_output(*o)]
+        if len(indirect) > 1:
+            return None
+        if indirect:
+            return indirect[0]
+        sizes = [self.size_of(s) for s, _ in operands]
+        return sizes.index(max(sizes))
+
+    def size_of(self, name: str) -> int:
+        sizes = self.graph.steps[name].params.get("sizes")
+        if isinstance(sizes, list):
+            return int(np.prod([int(float(v)) for v in sizes]))
+        return 1
+
+
+def _role(ctx: Context, step: Step) -> str:
+    """'element', 'coupling', 'connector' or 'unsupported'."""
+    if step.kind == "connector":
+        return "connector"
+    row = lookup(step.type)
+    if row is None:
+        return "unsupported"
+    if row.role in ("dynamic", "source") or row.element:
+        return "element"
+    if row.as_element is not None and row.as_element(ctx, step):
+        return "element"
+    return "coupling"
+
+
+def _out_slots(graph: Graph, name: str) -> list[str]:
+    return list(dict.fromkeys(ss for s, ss, _, _ in graph.edges if s == name))
+
+
+def _walk(
+    ctx: Context,
+    roles: dict[str, str],
     start: str,
     slot: str,
     couplings: list[Coupling],
     seen: tuple[str, ...],
-    resolved: dict[str, Element],
-    coupling_of: dict[str, Coupling | None],
-    sinks: list[str],
+    sinks: list[Route],
 ) -> Iterator[tuple[list[Coupling], str, str]]:
-    """Follow edges out of ``start.slot`` through processing steps to dynamic elements."""
+    """Follow edges out of ``start.slot`` through coupling steps to elements."""
+    graph = ctx.graph
     for src, src_slot, dst, dst_slot in graph.edges:
         if src != start or src_slot != slot:
             continue
-        if dst not in graph.steps:
-            raise CedarFormatError(
-                f"{graph.path}: a connection goes to '{dst}.{dst_slot}', but there is no step "
-                f"named '{dst}'"
-            )
         step = graph.steps[dst]
-        if step.type in DYNAMIC:
+        role = roles[dst]
+        if role == "element":
             yield couplings, dst, dst_slot
             continue
-        if step.type not in PROCESSING and step.kind != "connector":
-            sinks.append(dst)  # an unsupported step consumes this: a placeholder sink
+        if role == "unsupported":
+            sinks.append(Route("", "", list(couplings), dst, dst_slot))
             continue
         if dst in seen:
             raise CedarFormatError(
-                f"{graph.path}: processing steps form a loop through '{dst}' with no field in it"
+                f"{ctx.path}: processing steps form a loop through '{dst}' with no field in it"
             )
-        chain = list(couplings)
-        if step.type == CONVOLUTION and dst_slot == "kernel":
-            continue  # handled from the matrix side
-        if step.type in MULTIPLY:
-            operands = [(s, ss) for s, ss, d, _ in graph.edges if d == dst]
-            carrier = _product_carrier(graph, dst, operands, resolved)
-            if operands[carrier] != (start, slot):
-                continue
-            for other, _ in operands[:carrier] + operands[carrier + 1 :]:
-                chain.append(ComponentMultiply(other))
-            chain_coupling = None
-        elif step.type == CONVOLUTION:
-            kernel_sources = [s for s, _, d, ds in graph.edges if d == dst and ds == "kernel"]
-            if kernel_sources:
-                if kernel_sources[0] not in resolved:
-                    raise CedarFormatError(
-                        f"{graph.path}: the kernel of convolution '{dst}' must come directly "
-                        "from a field or source"
-                    )
-                mode = (step.params.get("convolution") or Obj([])).get("mode", "Same")
-                chain_coupling = FieldConvolution(
-                    kernel_sources[0],
-                    mode="full" if mode == "Full" else "same",
-                    border=_border(step.params.get("convolution"), f"step '{dst}'"),
-                )
+        for out_slot in _out_slots(graph, dst):
+            if role == "connector":
+                added: list[Coupling] | None = []
             else:
-                chain_coupling = coupling_of[dst]
-        else:
-            chain_coupling = coupling_of.get(dst)
-        if chain_coupling is not None:
-            chain.append(chain_coupling)
-        yield from _paths(
-            graph,
-            dst,
-            _any_output_slot(graph, dst, "output"),
-            chain,
-            (*seen, dst),
-            resolved,
-            coupling_of,
-            sinks,
-        )
-
-
-def _product_carrier(
-    graph: Graph, name: str, operands: list[tuple[str, str]], resolved: dict[str, Element]
-) -> int:
-    """Which operand of a ComponentMultiply carries the product along its path; every other
-    must be an element's output, read each step. cedar multiplies 0-D operands as scalars in
-    any order, so the carrier is the one that is not an element output, else the largest."""
-
-    def direct(operand: tuple[str, str]) -> bool:
-        source, slot = operand
-        return source in resolved and slot != "activation"
-
-    indirect = [i for i, o in enumerate(operands) if not direct(o)]
-    if len(indirect) > 1:
-        listing = ", ".join(f"'{s}.{ss}'" for s, ss in (operands[i] for i in indirect))
-        raise CedarFormatError(
-            f"{graph.path}: step '{name}' (ComponentMultiply) multiplies {listing}; at most one "
-            "operand may come through other processing steps or a field's 'activation' slot, "
-            "the others must be a field's sigmoided activation or a source's output"
-        )
-    if indirect:
-        return indirect[0]
-    sizes = [int(np.prod(resolved[s].shape)) for s, _ in operands]
-    return sizes.index(max(sizes))
-
-
-def _any_output_slot(graph: Graph, name: str, default: str) -> str:
-    """Processing steps have one output slot; take the name the file uses."""
-    for src, src_slot, _, _ in graph.edges:
-        if src == name:
-            return src_slot
-    return default
+                row = lookup(step.type)
+                ctx.arriving = (src, src_slot)
+                if row.route is not None:
+                    added = row.route(ctx, step, dst_slot, out_slot)
+                else:
+                    made = row.read(step, ctx.path, dst_slot, out_slot)
+                    added = [] if made is None else [made]
+            if added is None:
+                continue  # another input of this step carries the path
+            yield from _walk(ctx, roles, dst, out_slot, [*couplings, *added], (*seen, dst), sinks)
 
 
 def load_cedar(
@@ -156,18 +138,21 @@ def load_cedar(
     """Read a cedar architecture file into an :class:`Architecture`.
 
     ``unknown="error"`` refuses steps the engine cannot run (listing all of them);
-    ``unknown="external"`` replaces each by an ExternalInput the host can feed. ``dt`` defaults
-    to the first LoopedTrigger's step size (1 ms if the file has none).
-    Facts about the import are in ``architecture.metadata``.
+    ``unknown="external"`` replaces each by an ExternalInput the host can feed (one per output
+    slot in use; see ``metadata["placeholders"]``) and keeps the step itself, so
+    :func:`save_cedar` writes it back unchanged. ``dt`` defaults to the first LoopedTrigger's
+    Euler step (1 ms if the file has none). Facts about the import are in
+    ``architecture.metadata``.
     """
     if unknown not in ("error", "external"):
         raise ValueError("unknown must be 'error' or 'external'")
     path = Path(path)
     graph = Graph(str(path))
     _collect(graph, _read_json(path), "", "root")
-    known = set(DYNAMIC) | set(SOURCES) | set(PROCESSING) | {"connector"}
     unsupported = [
-        (s.name, s.type, s.location) for s in graph.steps.values() if s.type not in known
+        (s.name, s.type, s.location)
+        for s in graph.steps.values()
+        if s.kind != "connector" and lookup(s.type) is None
     ]
     if unsupported and unknown == "error":
         listing = "\n".join(f"  - '{n}' ({t}) in {loc}" for n, t, loc in unsupported)
@@ -191,71 +176,80 @@ def load_cedar(
             else (f"trigger {graph.triggers[0]}" if graph.triggers else "default (1 ms)")
         ),
         triggers=graph.triggers,
-        placeholders=[],
     )
-    resolved: dict[str, Element] = {}
-    for step in graph.steps.values():
-        if step.type in DYNAMIC or step.type in SOURCES:
-            resolved[step.name] = arch.add(_element(step, str(path)))
-    coupling_of = {
-        s.name: _coupling(s, str(path)) for s in graph.steps.values() if s.type in PROCESSING
+    ctx = Context(str(path), graph)
+    ctx.element_steps = {
+        s.name
+        for s in graph.steps.values()
+        if s.kind != "connector"
+        and (lookup(s.type) is None or lookup(s.type).role in ("dynamic", "source"))
     }
-    paths: list[_Path] = []
-    sinks: list[str] = []
-    placeholders = {name for name, _, _ in unsupported}
-    for name in list(graph.steps):
-        if name not in resolved and name not in placeholders:
+    roles: dict[str, str] = {}
+    for step in graph.steps.values():  # elements first: as_element hooks ask about them
+        roles[step.name] = _role(ctx, step)
+        if roles[step.name] == "element":
+            ctx.element_steps.add(step.name)
+    _check_output_slots(ctx, roles)
+    routes: list[Route] = []
+    sinks: list[Route] = []
+    for name, role in roles.items():
+        if role not in ("element", "unsupported"):
             continue
-        step = graph.steps[name]
-        slots = OUTPUT_SLOTS.get(step.type)
-        for src, src_slot, _, _ in list(graph.edges):
-            if src != name:
-                continue
-            if slots is not None and src_slot not in slots:
-                raise CedarFormatError(
-                    f"{path}: step '{name}' ({step.type}) has no output slot '{src_slot}'; "
-                    f"its outputs are {list(slots)}"
-                )
-        for slot in dict.fromkeys(s for src, s, _, _ in graph.edges if src == name):
-            read = "activation" if (step.type == FIELD and slot == "activation") else "output"
-            for couplings, target, target_slot in _paths(
-                graph, name, slot, [], (name,), resolved, coupling_of, sinks
-            ):
-                paths.append(_Path(name, read, couplings, target, target_slot))
-    for p in paths:
-        if p.source not in resolved:  # an unsupported step feeding fields: placeholder
-            resolved[p.source] = arch.add(ExternalInput(p.source, _shape_into(arch, p)))
-            arch.metadata["placeholders"].append(
-                {
-                    "name": p.source,
-                    "type": graph.steps[p.source].type,
-                    "shape": list(resolved[p.source].shape),
-                }
-            )
-    arch.metadata["sinks"] = sorted(set(sinks))
-    for p in paths:
-        slot = "peak detector" if p.slot == "peak detector" else "input"
-        if p.slot not in ("input", "peak detector"):
-            raise CedarFormatError(
-                f"{path}: connection into '{p.target}.{p.slot}': fields have the input slot "
-                "'input' (preshapes also 'peak detector')"
-            )
-        try:
-            arch.connect(p.source, p.target, *p.couplings, read=p.read, slot=slot)
-        except DFTError as exc:
-            raise CedarFormatError(f"{path}: {exc}") from None
+        for slot in _out_slots(graph, name):
+            found: list[Route] = []
+            for couplings, target, target_slot in _walk(ctx, roles, name, slot, [], (name,), found):
+                routes.append(Route(name, slot, couplings, target, target_slot))
+            for sink in found:
+                sinks.append(Route(name, slot, sink.couplings, sink.target, sink.slot))
+    for name, role in roles.items():
+        if role == "element" and lookup(graph.steps[name].type) is not None:
+            arch.add(_read_element(ctx, graph.steps[name]))
+    element_of = add_placeholders(arch, ctx, roles, routes, sinks)
+    _connect(arch, ctx, routes, element_of)
     return arch
 
 
-def _shape_into(arch: Architecture, p: _Path) -> tuple[int, ...]:
-    """The shape a placeholder must have so that its path fits the target (no couplings that
-    change shape: those cannot be inverted)."""
-    target = arch[p.target]
-    for c in p.couplings:
-        if not isinstance(c, (StaticGain, Flip)):
+def _read_element(ctx: Context, step: Step) -> Element:
+    row = lookup(step.type)
+    read = row.read_element if (row.read_element and not row.element) else row.read
+    try:
+        return read(step, ctx.path)
+    except CedarFormatError:
+        raise
+    except DFTError as exc:
+        raise CedarFormatError(f"{ctx.path}: step '{step.name}' ({step.type}): {exc}") from None
+
+
+def _check_output_slots(ctx: Context, roles: dict[str, str]) -> None:
+    for src, src_slot, _, _ in ctx.graph.edges:
+        step = ctx.graph.steps[src]
+        row = lookup(step.type) if step.kind != "connector" else None
+        if row is not None and row.outputs and not _slot_allowed(row.outputs, src_slot):
             raise CedarFormatError(
-                f"cannot infer the shape of placeholder '{p.source}': it reaches "
-                f"'{p.target}' through a {type(c).__name__}; replace the step by a GaussInput "
-                "or remove it"
+                f"{ctx.path}: step '{src}' ({step.type}) has no output slot '{src_slot}'; "
+                f"its outputs are {list(row.outputs)}"
             )
-    return target.shape if p.slot == "input" else ()
+
+
+def _slot_allowed(outputs: tuple[str, ...], slot: str) -> bool:
+    """Slots named ``'<prefix> *'`` in the table stand for numbered slots (``output 0`` ...)."""
+    for name in outputs:
+        if name == slot or (name.endswith("*") and slot.startswith(name[:-1])):
+            return True
+    return False
+
+
+def _connect(arch: Architecture, ctx: Context, routes: list[Route], element_of) -> None:
+    for r in routes:
+        target = arch[r.target]
+        if r.slot not in target.input_slots:
+            raise CedarFormatError(
+                f"{ctx.path}: connection into '{r.target}.{r.slot}': "
+                f"{type(target).__name__} '{r.target}' has the input slots "
+                f"{list(target.input_slots)}"
+            )
+        source, read = element_of(r.source, r.source_slot)
+        try:
+            arch.connect(source, target, *r.couplings, read=read, slot=r.slot)
+        except DFTError as exc:
+            raise CedarFormatError(f"{ctx.path}: {exc}") from None

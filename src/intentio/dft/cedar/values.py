@@ -1,32 +1,26 @@
-"""cedar parameter values turned into engine elements and couplings."""
+"""cedar parameter values: reading them from a step and writing them back (all strings)."""
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
-from ..couplings import DROPPED, Convolution, Coupling, Flip, Projection, StaticGain
-from ..element import Element
-from ..field import NeuralField
 from ..kernels import BoxKernel, GaussKernel, Kernel
-from ..memory import Preshape
-from ..sigmoids import AbsSigmoid, Sigmoid
-from ..sources import Boost, GaussInput
-from .format import (
-    BOOST,
-    BORDERS_IN,
-    COMPRESSION_IN,
-    CONVOLUTION,
-    FIELD,
-    FLIP,
-    GAUSS_INPUT,
-    PRESHAPE,
-    PROJECTION,
-    SIGMOIDS,
-    STATIC_GAIN,
-    CedarFormatError,
-    Obj,
-    Step,
-)
+from ..sigmoids import AbsSigmoid, ExpSigmoid, HeavisideSigmoid, SemiLinearSigmoid, Sigmoid
+from .format import CedarFormatError, Obj, Step
+
+SIGMOIDS: dict[str, type[Sigmoid]] = {
+    cls.cedar_name: cls for cls in (AbsSigmoid, ExpSigmoid, HeavisideSigmoid, SemiLinearSigmoid)
+}
+SIGMOID_ALIASES = {
+    alias: cls.cedar_name
+    for cls in SIGMOIDS.values()
+    for alias in getattr(cls, "cedar_aliases", ())
+}
+COMPRESSION_IN = {"SUM": "sum", "AVERAGE": "mean", "MAXIMUM": "max", "MINIMUM": "min"}
+COMPRESSION_OUT = {v: k for k, v in COMPRESSION_IN.items()}
+BORDERS_IN = {"Zero": "zero", "Cyclic": "cyclic"}
+BORDERS_OUT = {v: k for k, v in BORDERS_IN.items()}
 
 
 def _number(step: Step, key: str, default: Any = None, path: str = "") -> float:
@@ -104,6 +98,7 @@ def _sigmoid(obj: Any, where: str, default: Sigmoid) -> Sigmoid:
     if not isinstance(obj, Obj):
         return default
     kind = obj.get("type")
+    kind = SIGMOID_ALIASES.get(kind, kind)
     if kind not in SIGMOIDS:
         raise CedarFormatError(
             f"{where}: sigmoid type {kind!r} is not supported; use one of {sorted(SIGMOIDS)}"
@@ -128,90 +123,6 @@ def _border(obj: Any, where: str) -> str:
     return BORDERS_IN[border]
 
 
-def _element(step: Step, path: str) -> Element:
-    where = f"{path}: step '{step.name}'"
-    p = step.params
-    if step.type == FIELD:
-        if _flag(p.get("activation as output", "false")):
-            raise CedarFormatError(f"{where}: 'activation as output' = true is not supported")
-        return NeuralField(
-            step.name,
-            sizes=_sizes(step, path),
-            tau=_number(step, "time scale", 100, path),
-            resting_level=_number(step, "resting level", -5, path),
-            sigmoid=_sigmoid(p.get("sigmoid"), where, AbsSigmoid(beta=100.0)),
-            lateral_kernels=_kernels(p.get("lateral kernels"), f"{where} 'lateral kernels'"),
-            global_inhibition=_number(step, "global inhibition", -0.01, path),
-            input_noise_gain=_number(step, "input noise gain", 0.1, path),
-            border=_border(p.get("lateral kernel convolution"), where),
-        )
-    if step.type == PRESHAPE:
-        sigmoid = _sigmoid(p.get("sigmoid"), where, AbsSigmoid(beta=1000.0, threshold=0.5))
-        return Preshape(
-            step.name,
-            sizes=_sizes(step, path),
-            tau_build=_number(step, "time scale build up", 100, path),
-            tau_decay=_number(step, "time scale decay", 1000, path),
-            threshold=sigmoid.threshold,
-            beta=sigmoid.beta,
-        )
-    if step.type == GAUSS_INPUT:
-        sizes = _sizes(step, path)
-        sigmas = _numbers(p.get("sigma"), f"{where} field 'sigma'")
-        centers = _numbers(p.get("centers"), f"{where} field 'centers'")
-        if len(sigmas) != len(sizes) or len(centers) != len(sizes):
-            raise CedarFormatError(
-                f"{where}: {len(sizes)} sizes but {len(centers)} centers and {len(sigmas)} "
-                "sigmas; give one of each per dimension"
-            )
-        return GaussInput(
-            step.name,
-            sizes=sizes,
-            amplitude=_number(step, "amplitude", 1, path),
-            centers=centers,
-            sigmas=sigmas,
-            cyclic=_flag(p.get("cyclic", "false")),
-        )
-    if step.type == BOOST:
-        return Boost(step.name, _number(step, "strength", 1, path), _flag(p.get("active", "true")))
-    raise AssertionError(step.type)
-
-
-def _coupling(step: Step, path: str) -> Coupling | None:
-    """The coupling a processing step stands for (None: identity)."""
-    where = f"{path}: step '{step.name}'"
-    p = step.params
-    if step.type == STATIC_GAIN:
-        return StaticGain(_number(step, "gain factor", 1, path))
-    if step.type == PROJECTION:
-        raw = p.get("dimension mapping")
-        mapping: list[int | None] = []
-        if isinstance(raw, Obj):
-            pairs = sorted(((int(k), int(float(v))) for k, v in raw.items()))
-            if [k for k, _ in pairs] != list(range(len(pairs))):
-                raise CedarFormatError(f"{where}: 'dimension mapping' keys must be 0, 1, ...")
-            mapping = [None if v == DROPPED else v for _, v in pairs]
-        compression = p.get("compression type", "SUM")
-        if compression not in COMPRESSION_IN:
-            raise CedarFormatError(
-                f"{where}: 'compression type' {compression!r} is not one of "
-                f"{sorted(COMPRESSION_IN)}"
-            )
-        return Projection(
-            mapping,
-            [int(s) for s in _numbers(p.get("output dimension sizes"), where)],
-            COMPRESSION_IN[compression],
-        )
-    if step.type == CONVOLUTION:
-        return Convolution(
-            _kernels(p.get("kernels"), f"{where} 'kernels'"),
-            border=_border(p.get("convolution"), where),
-        )
-    if step.type == FLIP:
-        return Flip(_flip_flags(p))
-    return None  # Sum and connectors pass their input on
-
-
 def _flip_flags(p: Obj) -> tuple[bool, ...]:
     """cedar's current "flipped dimensions" (one flag per dimension), else its legacy keys."""
     flags = p.get("flipped dimensions")
@@ -221,3 +132,75 @@ def _flip_flags(p: Obj) -> tuple[bool, ...]:
         _flag(p.get("flip first dimension", "true")),
         _flag(p.get("flip second dimension", "true")),
     )
+
+
+# -- writing --------------------------------------------------------------------------------
+def _s(value: float) -> str:
+    return repr(float(value)) if not float(value).is_integer() else str(int(value))
+
+
+def _list(values) -> list[str] | str:
+    values = list(values)
+    return [_s(v) for v in values] if values else ""
+
+
+class Pairs(list):
+    """A list of (key, value) pairs that is written as an object with repeated keys."""
+
+
+def encode(value: Any, indent: int = 0) -> str:
+    """JSON text of ``value``; :class:`Pairs` and :class:`Obj` keep their repeated keys."""
+    pad, inner = "    " * indent, "    " * (indent + 1)
+    if isinstance(value, (Pairs, dict, Obj)):
+        items = value if isinstance(value, Pairs) else list(value.items())
+        if not items:
+            return "{}"
+        body = ",\n".join(f"{inner}{json.dumps(k)}: {encode(v, indent + 1)}" for k, v in items)
+        return "{\n" + body + "\n" + pad + "}"
+    if isinstance(value, list):
+        if not value:
+            return "[]"
+        body = ",\n".join(inner + encode(v, indent + 1) for v in value)
+        return "[\n" + body + "\n" + pad + "]"
+    return json.dumps(value)
+
+
+def _kernel_json(kernel: Kernel) -> tuple[str, dict]:
+    if isinstance(kernel, GaussKernel):
+        return "cedar.aux.kernel.Gauss", {
+            "dimensionality": str(kernel.dimensionality),
+            "anchor": ["0"] * kernel.dimensionality,
+            "amplitude": _s(kernel.amplitude),
+            "sigmas": _list(kernel.sigmas),
+            "normalize": "true" if kernel.normalize else "false",
+            "shifts": _list(kernel.shifts),
+            "limit": _s(kernel.limit),
+        }
+    if isinstance(kernel, BoxKernel):
+        return "cedar.aux.kernel.Box", {
+            "dimensionality": str(kernel.dimensionality),
+            "anchor": ["0"] * kernel.dimensionality,
+            "amplitude": _s(kernel.amplitude),
+            "widths": _list(kernel.widths),
+        }
+    raise CedarFormatError(f"kernel {kernel!r} has no cedar equivalent")
+
+
+def _kernels_json(kernels) -> Pairs | str:
+    return Pairs(_kernel_json(k) for k in kernels) if kernels else ""
+
+
+def _sigmoid_json(sigmoid: Sigmoid) -> dict:
+    return {
+        "type": sigmoid.cedar_name,
+        "threshold": _s(sigmoid.threshold),
+        "beta": _s(sigmoid.beta),
+    }
+
+
+def _convolution_json(border: str, mode: str = "Same") -> dict:
+    return {
+        "borderType": BORDERS_OUT[border],
+        "mode": mode,
+        "engine": {"type": "cedar.aux.conv.OpenCV"},
+    }

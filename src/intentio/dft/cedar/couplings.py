@@ -1,0 +1,176 @@
+"""Readers and writers of cedar's linear processing steps, which become couplings on every path
+through them (rows of the step table).
+
+A reader gets the step, the file path and the input and output slots the path takes, and gives
+the coupling (None: the step passes its input on). A writer gives the step's parameters, its
+input and output slot, and the other elements it reads (``(element, cedar input slot)``).
+"""
+
+from __future__ import annotations
+
+from ..couplings import (
+    DROPPED,
+    ComponentMultiply,
+    Convolution,
+    Coupling,
+    FieldConvolution,
+    Flip,
+    Projection,
+    StaticGain,
+)
+from .format import CedarFormatError, Obj, Step
+from .values import (
+    COMPRESSION_IN,
+    COMPRESSION_OUT,
+    Pairs,
+    _border,
+    _convolution_json,
+    _flag,
+    _kernels,
+    _kernels_json,
+    _list,
+    _number,
+    _numbers,
+    _s,
+)
+
+Written = tuple[dict, str, str, list[tuple[str, str]]]
+
+
+def read_static_gain(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.StaticGain: ``gain factor * x``."""
+    return StaticGain(_number(step, "gain factor", 1, path))
+
+
+def write_static_gain(c: StaticGain, name: str) -> Written:
+    return {"name": name, "gain factor": _s(c.gain)}, "input", "output", []
+
+
+def read_projection(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.Projection: compress, reorder and expand dimensions."""
+    where = f"{path}: step '{step.name}'"
+    p = step.params
+    raw = p.get("dimension mapping")
+    mapping: list[int | None] = []
+    if isinstance(raw, Obj):
+        pairs = sorted(((int(k), int(float(v))) for k, v in raw.items()))
+        if [k for k, _ in pairs] != list(range(len(pairs))):
+            raise CedarFormatError(f"{where}: 'dimension mapping' keys must be 0, 1, ...")
+        mapping = [None if v == DROPPED else v for _, v in pairs]
+    compression = p.get("compression type", "SUM")
+    if compression not in COMPRESSION_IN:
+        raise CedarFormatError(
+            f"{where}: 'compression type' {compression!r} is not one of {sorted(COMPRESSION_IN)}"
+        )
+    return Projection(
+        mapping,
+        [int(s) for s in _numbers(p.get("output dimension sizes"), where)],
+        COMPRESSION_IN[compression],
+    )
+
+
+def write_projection(c: Projection, name: str) -> Written:
+    mapping = Pairs(
+        (str(i), str(DROPPED if m is None else m)) for i, m in enumerate(c.dimension_mapping)
+    )
+    params = {
+        "name": name,
+        "dimension mapping": mapping if mapping else "",
+        "output dimensionality": str(len(c.output_sizes)),
+        "output dimension sizes": _list(c.output_sizes),
+        "compression type": COMPRESSION_OUT[c.compression],
+    }
+    return params, "input", "output", []
+
+
+def read_convolution(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.steps.Convolution with its own kernels (the kernel-slot form is routed
+    by :func:`route_convolution`)."""
+    where = f"{path}: step '{step.name}'"
+    p = step.params
+    return Convolution(
+        _kernels(p.get("kernels"), f"{where} 'kernels'"),
+        border=_border(p.get("convolution"), where),
+    )
+
+
+def route_convolution(ctx, step: Step, in_slot: str, out_slot: str) -> list[Coupling] | None:
+    """A Convolution whose 'kernel' slot is connected convolves with that element's output."""
+    if in_slot == "kernel":
+        return None  # the path through the matrix slot carries the result
+    kernels = ctx.operands(step.name, "kernel")
+    if not kernels:
+        return [read_convolution(step, ctx.path, in_slot, out_slot)]
+    source, slot = kernels[0]
+    if not ctx.is_element_output(source, slot):
+        raise CedarFormatError(
+            f"{ctx.path}: the kernel of convolution '{step.name}' must come directly from a "
+            "field or source"
+        )
+    options = step.params.get("convolution") or Obj([])
+    return [
+        FieldConvolution(
+            source,
+            mode="full" if options.get("mode", "Same") == "Full" else "same",
+            border=_border(step.params.get("convolution"), f"step '{step.name}'"),
+        )
+    ]
+
+
+def write_convolution(c: Convolution, name: str) -> Written:
+    borders = {c.border} if isinstance(c.border, str) else set(c.border)
+    params = {
+        "name": name,
+        "kernels": _kernels_json(c.kernels),
+        "convolution": _convolution_json(borders.pop()),
+    }
+    return params, "matrix", "result", []
+
+
+def write_field_convolution(c: FieldConvolution, name: str) -> Written:
+    mode = "Full" if c.mode == "full" else "Same"
+    params = {"name": name, "kernels": "", "convolution": _convolution_json(c.border, mode)}
+    return params, "matrix", "result", [(c.kernel, "kernel")]
+
+
+def read_flip(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.Flip: current files give "flipped dimensions" (a flag per dimension),
+    older ones "flip first/second dimension"."""
+    p = step.params
+    flags = p.get("flipped dimensions")
+    if isinstance(flags, list):
+        return Flip(tuple(_flag(f) for f in flags))
+    return Flip(
+        (
+            _flag(p.get("flip first dimension", "true")),
+            _flag(p.get("flip second dimension", "true")),
+        )
+    )
+
+
+def write_flip(c: Flip, name: str) -> Written:
+    count = max(2, max(c.dims, default=0) + 1)
+    flags = ["true" if d in c.dims else "false" for d in range(count)]
+    return {"name": name, "flipped dimensions": flags}, "input", "output", []
+
+
+def read_identity(step: Step, path: str, in_slot: str, out_slot: str) -> None:
+    """Steps that pass their input on: Sum (paths add up at the target anyway) and
+    MatrixTypeConverter (the engine computes in one float type)."""
+    return None
+
+
+def route_multiply(ctx, step: Step, in_slot: str, out_slot: str) -> list[Coupling] | None:
+    """cedar's ComponentMultiply as a coupling: the operand that is not an element's output
+    (else the largest) carries the product, every other is read each step. 0-D operands are
+    scalars in any order, as cedar multiplies them. Two processed operands need the
+    processing element (see the loader)."""
+    operands = ctx.operands(step.name, None)
+    carrier = ctx.multiply_carrier(step.name, operands)
+    if carrier is None or operands[carrier] != ctx.arriving:
+        return None
+    return [ComponentMultiply(o) for i, (o, _) in enumerate(operands) if i != carrier]
+
+
+def write_multiply(c: ComponentMultiply, name: str) -> Written:
+    return {"name": name}, "operands", "product", [(c.other, "operands")]
