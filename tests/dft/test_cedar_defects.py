@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from cedar_files import Pairs, cedar_file, field, trigger
 
-from intentio.dft import load_cedar, save_cedar
+from intentio.dft import CedarFormatError, load_cedar, save_cedar
 
 
 @pytest.mark.parametrize(
@@ -122,3 +124,76 @@ def test_component_multiply_takes_a_node_as_scalar_in_any_order(tmp_path, node_f
     arch.run(steps=30)
     expected = 6.0 * np.exp(-0.5 * (np.arange(10) - 4.0) ** 2)
     np.testing.assert_allclose(arch["f"].activation, expected, atol=1e-9)
+
+
+TCP = "cedar.processing.steps.TCPReader"
+WRITER = "cedar.processing.steps.TCPWriter"
+
+
+def _robot_file(tmp_path, reader=None):
+    reader = reader or {"name": "robot", "port": "50000", "ip": "127.0.0.1"}
+    steps = [
+        (TCP, reader),
+        field("arm", sizes=(20,)),
+        field("gripper", sizes=()),
+        ("cedar.processing.StaticGain", {"name": "gain", "gain factor": "2"}),
+        (WRITER, {"name": "to robot", "port": "50001"}),
+    ]
+    connections = [
+        ("robot.joints", "arm.input"),
+        ("robot.grip", "gain.input"),
+        ("gain.output", "gripper.input"),
+        ("arm.sigmoided activation", "to robot.input"),
+    ]
+    return cedar_file(tmp_path, steps, connections)
+
+
+def test_placeholder_takes_a_shape_per_output_slot(tmp_path):
+    arch = load_cedar(_robot_file(tmp_path), unknown="external")
+    assert arch["robot.joints"].shape == (20,) and arch["robot.grip"].shape == ()
+    by_name = {p["name"]: p for p in arch.metadata["placeholders"]}
+    assert (
+        by_name["robot.grip"]["slot"] == "grip" and "gripper" in by_name["robot.grip"]["shape_from"]
+    )
+    arch["robot.joints"].value = np.full(20, 7.0)
+    arch["robot.grip"].value = 4.0
+    arch.run(steps=2000)
+    assert arch["arm"].activation.min() > 0 and arch["gripper"].activation > 0
+
+
+def test_placeholder_shape_from_its_own_parameters(tmp_path):
+    reader = {"name": "robot", "dimensionality": "1", "sizes": ["20"]}
+    steps = [(TCP, reader), field("arm", sizes=(20,))]
+    arch = load_cedar(cedar_file(tmp_path, steps, [("robot.out", "arm.input")]), unknown="external")
+    assert arch.metadata["placeholders"][0]["shape_from"] == "its parameters"
+
+
+def test_placeholder_feeding_different_shapes_from_one_slot_is_explained(tmp_path):
+    steps = [(TCP, {"name": "robot"}), field("arm", sizes=(20,)), field("hand", sizes=(5,))]
+    path = cedar_file(tmp_path, steps, [("robot.out", "arm.input"), ("robot.out", "hand.input")])
+    with pytest.raises(CedarFormatError, match=r"'robot' \(.*TCPReader\).*'out'.*\[20\].*\[5\]"):
+        load_cedar(path, unknown="external")
+
+
+def test_round_trip_with_unsupported_steps_is_lossless(tmp_path):
+    first = load_cedar(_robot_file(tmp_path), unknown="external")
+    saved = save_cedar(first, tmp_path / "saved.json")
+    document = json.loads(saved.read_text(), object_pairs_hook=list)
+    steps = dict(document[[k for k, _ in document].index("steps")][1])
+    assert dict(steps[TCP]) == {"name": "robot", "port": "50000", "ip": "127.0.0.1"}
+    assert dict(steps[WRITER]) == {"name": "to robot", "port": "50001"}
+    second = load_cedar(saved, unknown="external")
+
+    def facts(arch):
+        drop = {"shape_from"}
+        return (
+            [{k: v for k, v in p.items() if k not in drop} for p in arch.metadata["placeholders"]],
+            arch.metadata["sinks"],
+            [{k: v for k, v in u.items() if k != "location"} for u in arch.metadata["unsupported"]],
+        )
+
+    assert facts(first) == facts(second)
+    assert [e.describe() for e in first] == [e.describe() for e in second]
+    assert len(first.connections) == len(second.connections)
+    inputs = second.metadata["cedar_steps"]["to robot"]["inputs"]
+    assert [(i["source"], i["slot"]) for i in inputs] == [("arm", "input")]

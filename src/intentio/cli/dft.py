@@ -42,24 +42,43 @@ def dft_demo(
     console.print(f"wrote {path}")
 
 
+def _compiled(arch, file: Path):
+    """Compile now so that wiring and parameter errors print as located messages."""
+    from intentio.dft import DFTError
+
+    try:
+        arch.compile()
+    except DFTError as exc:
+        fail(f"{file}: {exc}")
+    return arch
+
+
+def _print_unsupported(arch) -> None:
+    unsupported = arch.metadata.get("unsupported") or []
+    if not unsupported:
+        return
+    shapes = {p["name"]: p for p in arch.metadata["placeholders"]}
+    console.print(f"{len(unsupported)} unsupported step(s), loaded as placeholders:")
+    for u in unsupported:
+        console.print(f"  - '{u['name']}' ({u['type']}) in {u['location']}")
+        for p in (p for p in shapes.values() if p["step"] == u["name"]):
+            console.print(
+                f"      output '{p['slot']}': ExternalInput '{p['name']}' of shape "
+                f"{tuple(p['shape'])} (shape from {p['shape_from']}); fed zeros unless set"
+            )
+        if u["consumes"]:
+            console.print(f"      ignored sink: its inputs go nowhere ({u['type']})")
+        if not u["feeds"] and not u["consumes"]:
+            console.print("      connected to nothing")
+
+
 @dft_app.command("info")
 def dft_info(file: Path = typer.Argument(..., help="A cedar architecture (.json).")) -> None:
     """Elements, shapes, connections, dt and unsupported steps of a cedar file."""
-    from intentio.dft import UnsupportedStepError
-
-    try:
-        arch = load_cedar_file(file, unknown="external")
-    except UnsupportedStepError:  # pragma: no cover - unknown="external" does not raise it
-        raise
+    arch = _compiled(load_cedar_file(file, unknown="external"), file)
     console.print(arch.summary())
     console.print(f"dt = {arch.dt} ms ({arch.metadata['dt_from']})")
-    for p in arch.metadata["placeholders"]:
-        console.print(
-            f"unsupported step '{p['name']}' ({p['type']}): replaced by an "
-            f"ExternalInput of shape {tuple(p['shape'])}"
-        )
-    for name in arch.metadata["sinks"]:
-        console.print(f"unsupported step '{name}': consumes outputs; ignored")
+    _print_unsupported(arch)
 
 
 @dft_app.command("run")
@@ -71,13 +90,21 @@ def dft_run(
     out: Path = typer.Option(Path("dft-run"), help="Output directory."),
     plot: bool = typer.Option(False, "--plot", help="Write a PNG per recorded element."),
     interval: float = typer.Option(0.0, help="Recording interval in ms (default: ~200 frames)."),
+    unknown: str = typer.Option(
+        "error",
+        help="Unsupported steps: 'error' refuses the file, 'external' runs them as placeholders "
+        "fed zeros (listed as by 'dft info').",
+    ),
 ) -> None:
     """Run a cedar file; save the HDF5 recording (and plots) to OUT."""
     from rich.progress import Progress
 
-    from intentio.dft import ParameterError, Recorder, UnknownElementError
+    from intentio.dft import DFTError, ParameterError, Recorder, UnknownElementError
 
-    arch = load_cedar_file(file, unknown="error", seed=seed)
+    if unknown not in ("error", "external"):
+        fail(f"--unknown must be 'error' or 'external', got {unknown!r}")
+    arch = _compiled(load_cedar_file(file, unknown=unknown, seed=seed), file)
+    _print_unsupported(arch)
     names = [n.strip() for n in record.split(",") if n.strip()] or [
         e.name for e in arch if e.has_state
     ]
@@ -92,7 +119,10 @@ def dft_run(
         done = 0
         while done < steps:
             n = min(chunk, steps - done)
-            arch.run(steps=n)
+            try:
+                arch.run(steps=n)
+            except DFTError as exc:
+                fail(f"{file}: at t = {arch.time:g} ms: {exc}")
             done += n
             progress.update(task, completed=done, description=f"t = {arch.time:.0f} ms")
     out.mkdir(parents=True, exist_ok=True)
