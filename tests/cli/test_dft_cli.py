@@ -74,9 +74,6 @@ def test_compile_errors_are_located_messages_not_tracebacks(tmp_path):
     for command in (["info", path], ["run", path, "--steps", "3", "--out", str(tmp_path)]):
         result = runner.invoke(app, ["dft", *command])
         assert result.exit_code == 1, result.output
-        assert "arch.json: field 'f'" in result.output and "2-D" in result.output
-        assert (
-            "Traceback" not in result.output
-            and result.exception is None
-            or isinstance(result.exception, SystemExit)
-        )
+        out = " ".join(result.output.split())
+        assert "arch.json: field 'f': a 2-D GaussKernel cannot act on a 1-D field" in out
+        assert isinstance(result.exception, SystemExit)  # no traceback
