@@ -18,6 +18,7 @@ from ..couplings import (
     Projection,
     StaticGain,
 )
+from ..reshaping import MatrixPadding, MatrixSlice, Resize, VectorComponent, VectorEntry
 from .format import CedarFormatError, Obj, Step
 from .values import (
     COMPRESSION_IN,
@@ -174,3 +175,96 @@ def route_multiply(ctx, step: Step, in_slot: str, out_slot: str) -> list[Couplin
 
 def write_multiply(c: ComponentMultiply, name: str) -> Written:
     return {"name": name}, "operands", "product", [(c.other, "operands")]
+
+
+def read_resize(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.Resize ('LINEAR' or 'NEAREST')."""
+    where = f"{path}: step '{step.name}'"
+    sizes = [int(v) for v in _numbers(step.params.get("output size", ["50", "50"]), where)]
+    method = str(step.params.get("interpolation", "LINEAR")).lower()
+    if method not in Resize.METHODS:
+        raise CedarFormatError(
+            f"{where}: interpolation {method.upper()!r} is not supported; use LINEAR or NEAREST"
+        )
+    return Resize(sizes, method)
+
+
+def write_resize(c: Resize, name: str) -> Written:
+    params = {
+        "name": name,
+        "output size": _list(c.output_sizes),
+        "interpolation": c.interpolation.upper(),
+    }
+    return params, "input", "output", []
+
+
+def read_matrix_slice(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.MatrixSlice."""
+    where = f"{path}: step '{step.name}'"
+    p = step.params
+    return MatrixSlice(
+        [int(v) for v in _numbers(p.get("range lower", ["0"]), f"{where} 'range lower'")],
+        [int(v) for v in _numbers(p.get("range upper", ["1"]), f"{where} 'range upper'")],
+        "center" if p.get("anchor type", "Absolute") == "Center" else "absolute",
+    )
+
+
+def write_matrix_slice(c: MatrixSlice, name: str) -> Written:
+    params = {
+        "name": name,
+        "anchor type": "Center" if c.anchor == "center" else "Absolute",
+        "range lower": _list(c.lower),
+        "range upper": _list(c.upper),
+    }
+    return params, "matrix", "slice", []
+
+
+def read_matrix_padding(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.MatrixPadding."""
+    where = f"{path}: step '{step.name}'"
+    p = step.params
+    fill = _border(Obj([("borderType", p.get("border type", "Zero"))]), where)
+    return MatrixPadding(
+        [int(v) for v in _numbers(p.get("border size", ""), f"{where} 'border size'")],
+        "size" if p.get("padding mode", "PadByBorder") == "PadToSize" else "border",
+        fill,
+    )
+
+
+def write_matrix_padding(c: MatrixPadding, name: str) -> Written:
+    params = {
+        "name": name,
+        "padding mode": "PadToSize" if c.mode == "size" else "PadByBorder",
+        "border size": _list(c.border),
+        "border type": "Cyclic" if c.fill == "cyclic" else "Zero",
+    }
+    return params, "input", "padded", []
+
+
+def _slot_index(slot: str, prefix: str, where: str) -> int:
+    try:
+        return int(slot[len(prefix) :])
+    except ValueError:
+        raise CedarFormatError(f"{where}: slot '{slot}' is not '{prefix}<number>'") from None
+
+
+def read_scalars_to_vector(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.ScalarsToVector: input slot 'scalar i' goes to entry i."""
+    where = f"{path}: step '{step.name}'"
+    size = int(_number(step, "number of vector entries", 1, path))
+    return VectorEntry(_slot_index(in_slot, "scalar ", where), size)
+
+
+def write_vector_entry(c: VectorEntry, name: str) -> Written:
+    params = {"name": name, "number of vector entries": str(c.size)}
+    return params, f"scalar {c.index}", "vector", []
+
+
+def read_vector_to_scalars(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
+    """cedar.processing.VectorToScalars: output slot 'scalar i' is entry i."""
+    return VectorComponent(_slot_index(out_slot, "scalar ", f"{path}: step '{step.name}'"))
+
+
+def write_vector_component(c: VectorComponent, name: str) -> Written:
+    params = {"name": name, "number of vector entries": str(c.index + 1)}
+    return params, "input vector", f"scalar {c.index}", []

@@ -28,10 +28,24 @@ from ..couplings import (
 )
 from ..field import NeuralField
 from ..memory import Preshape
+from ..operations import (
+    AddConstant,
+    Clamp,
+    Norm,
+    Normalization,
+    Product,
+    RateToSpaceCode,
+    ScalarDivision,
+    SpaceToRateCode,
+    TransferFunction,
+)
+from ..reshaping import MatrixPadding, MatrixSlice, Resize, VectorComponent, VectorEntry
 from ..sources import Boost, GaussInput
+from ..templates import BoxInput, ConstantInput, SpatialTemplate, UniformInput
 from . import couplings as c
 from . import elements as e
 from . import processing as p
+from . import sources as s
 
 ROLES = ("dynamic", "source", "processing")
 
@@ -51,6 +65,8 @@ class CedarStepType:
     route: Callable[..., Any] | None = None
     as_element: Callable[..., bool] | None = None
     read_element: Callable[..., Any] | None = None
+    aliases: tuple[str, ...] = ()
+    written_as: str | None = None  # the cedar type written for this row's engine type
 
     @property
     def short_name(self) -> str:
@@ -58,110 +74,91 @@ class CedarStepType:
         return self.name.rsplit(".", 1)[-1]
 
 
-T = CedarStepType
-FIELD_OUTPUTS = ("activation", "sigmoided activation")
+def _row(name: str, role: str, outputs, inputs, read, engine_type=None, write=None, **more):
+    return CedarStepType(
+        name, role, tuple(outputs), read, tuple(inputs), engine_type, write, **more
+    )
 
-TABLE: tuple[CedarStepType, ...] = (
-    # -- dynamics -----------------------------------------------------------------------------
-    T(
-        "cedar.dynamics.NeuralField",
-        "dynamic",
-        FIELD_OUTPUTS,
-        e.read_field,
-        ("input",),
-        NeuralField,
-        e.write_field,
-    ),
-    T(
-        "cedar.dynamics.Preshape",
-        "dynamic",
-        ("activation",),
-        e.read_preshape,
-        ("input", "peak detector"),
-        Preshape,
-        e.write_preshape,
-    ),
-    # -- sources ------------------------------------------------------------------------------
-    T(
-        "cedar.processing.sources.GaussInput",
-        "source",
-        ("Gauss input",),
-        e.read_gauss_input,
-        (),
-        GaussInput,
-        e.write_gauss_input,
-    ),
-    T(
-        "cedar.processing.sources.Boost",
-        "source",
-        ("boost",),
-        e.read_boost,
-        (),
-        Boost,
-        e.write_boost,
-    ),
-    # -- linear processing: couplings ----------------------------------------------------------
-    T(
-        "cedar.processing.StaticGain",
-        "processing",
-        ("output",),
-        c.read_static_gain,
-        ("input",),
-        StaticGain,
-        c.write_static_gain,
-    ),
-    T(
-        "cedar.processing.Projection",
-        "processing",
-        ("output",),
-        c.read_projection,
-        ("input",),
-        Projection,
-        c.write_projection,
-    ),
-    T(
-        "cedar.processing.steps.Convolution",
-        "processing",
-        ("result",),
-        c.read_convolution,
-        ("matrix", "kernel"),
-        Convolution,
-        c.write_convolution,
-        route=c.route_convolution,
-    ),
-    T(
-        "cedar.processing.Flip",
-        "processing",
-        ("output",),
-        c.read_flip,
-        ("input",),
-        Flip,
-        c.write_flip,
-    ),
-    T("cedar.processing.steps.Sum", "processing", ("sum",), c.read_identity, ("terms",)),
-    T(
-        "cedar.processing.steps.ComponentMultiply",
-        "processing",
-        ("product",),
-        c.read_identity,
-        ("operands",),
-        ComponentMultiply,
-        c.write_multiply,
-        route=c.route_multiply,
-        as_element=p.multiply_needs_element,
-        read_element=p.read_product,
-    ),
-    T(
-        "cedar.processing.ComponentMultiply",
-        "processing",
-        ("product",),
-        c.read_identity,
-        ("operands",),
-        route=c.route_multiply,
-        as_element=p.multiply_needs_element,
-        read_element=p.read_product,
-    ),
+
+FIELD_OUTPUTS = ("activation", "sigmoided activation")
+MULTIPLY = dict(
+    route=c.route_multiply, as_element=p.multiply_needs_element, read_element=p.read_product
 )
+
+# One row per cedar type: name, role, output slots, input slots, reader, engine type, writer.
+# Output slots ending in '*' stand for numbered slots ('scalar 0', 'scalar 1', ...).
+# fmt: off
+TABLE: tuple[CedarStepType, ...] = (
+    # -- dynamics
+    _row("cedar.dynamics.NeuralField", "dynamic", FIELD_OUTPUTS, ["input"],
+         e.read_field, NeuralField, e.write_field),
+    _row("cedar.dynamics.Preshape", "dynamic", ["activation"], ["input", "peak detector"],
+         e.read_preshape, Preshape, e.write_preshape),
+    # -- sources
+    _row("cedar.processing.sources.GaussInput", "source", ["Gauss input"], [],
+         e.read_gauss_input, GaussInput, e.write_gauss_input,
+         aliases=("cedar.processing.source.GaussInput",)),
+    _row("cedar.processing.sources.Boost", "source", ["boost"], [],
+         e.read_boost, Boost, e.write_boost),
+    _row("cedar.processing.sources.BoxInput", "source", ["box input"], [],
+         s.read_box_input, BoxInput, s.write_box_input,
+         aliases=("cedar.processing.source.BoxInput",)),
+    _row("cedar.processing.sources.ConstMatrix", "source", ["matrix"], [],
+         s.read_const_matrix, UniformInput, s.write_const_matrix,
+         aliases=("cedar.processing.source.ConstMatrix",)),
+    _row("cedar.processing.ConstVector", "source", ["vector"], [],
+         s.read_const_vector, ConstantInput, s.write_const_vector),
+    _row("cedar.processing.sources.SpatialTemplate", "source", ["spatial pattern"], [],
+         s.read_spatial_template, SpatialTemplate, s.write_spatial_template),
+    # -- linear processing: a coupling on every path through the step
+    _row("cedar.processing.StaticGain", "processing", ["output"], ["input"],
+         c.read_static_gain, StaticGain, c.write_static_gain),
+    _row("cedar.processing.Projection", "processing", ["output"], ["input"],
+         c.read_projection, Projection, c.write_projection),
+    _row("cedar.processing.steps.Convolution", "processing", ["result"], ["matrix", "kernel"],
+         c.read_convolution, Convolution, c.write_convolution, route=c.route_convolution),
+    _row("cedar.processing.Flip", "processing", ["output"], ["input"],
+         c.read_flip, Flip, c.write_flip),
+    _row("cedar.processing.steps.Sum", "processing", ["sum"], ["terms"], c.read_identity),
+    _row("cedar.processing.steps.MatrixTypeConverter", "processing", ["converted matrix"],
+         ["matrix"], c.read_identity),
+    _row("cedar.processing.ComponentMultiply", "processing", ["product"], ["operands"],
+         c.read_identity, ComponentMultiply, c.write_multiply,
+         aliases=("cedar.processing.steps.ComponentMultiply",), **MULTIPLY),
+    _row("cedar.processing.Resize", "processing", ["output"], ["input"],
+         c.read_resize, Resize, c.write_resize),
+    _row("cedar.processing.MatrixSlice", "processing", ["slice"], ["matrix"],
+         c.read_matrix_slice, MatrixSlice, c.write_matrix_slice),
+    _row("cedar.processing.MatrixPadding", "processing", ["padded"], ["input"],
+         c.read_matrix_padding, MatrixPadding, c.write_matrix_padding),
+    _row("cedar.processing.ScalarsToVector", "processing", ["vector"], ["scalar *"],
+         c.read_scalars_to_vector, VectorEntry, c.write_vector_entry),
+    _row("cedar.processing.VectorToScalars", "processing", ["scalar *"], ["input vector"],
+         c.read_vector_to_scalars, VectorComponent, c.write_vector_component),
+    # -- non-linear processing: an element that sees all its inputs
+    _row("cedar.processing.TransferFunction", "processing", ["sigmoided output"], ["input"],
+         p.read_transfer_function, TransferFunction, p.write_transfer_function, element=True,
+         aliases=("cedar.processing.Sigmoid",)),
+    _row("cedar.processing.steps.AddConstant", "processing", ["output"], ["input"],
+         p.read_add_constant, AddConstant, p.write_add_constant, element=True),
+    _row("cedar.processing.steps.Clamp", "processing", ["thresholded input"], ["input"],
+         p.read_clamp, Clamp, p.write_clamp, element=True),
+    _row("cedar.processing.Norm", "processing", ["output"], ["input"],
+         p.read_norm, Norm, p.write_norm, element=True),
+    _row("cedar.processing.Normalization", "processing", ["normalized input"], ["input"],
+         p.read_normalization, Normalization, p.write_normalization, element=True),
+    _row("cedar.processing.ScalarDivision", "processing", ["result"], ["matrix", "divisor"],
+         p.read_scalar_division, ScalarDivision, p.write_scalar_division, element=True),
+    _row("cedar.dynamics.RateToSpaceCode", "processing", ["output"], ["input"],
+         p.read_rate_to_space, RateToSpaceCode, p.write_rate_to_space, element=True),
+    _row("cedar.dynamics.SpaceToRateCode", "processing", ["output"], ["input"],
+         p.read_space_to_rate, SpaceToRateCode, p.write_space_to_rate, element=True),
+    # a Product element is written as the ComponentMultiply it came from
+    _row("intentio.Product", "processing", ["product"], ["operands"],
+         p.read_product, Product, p.write_product, element=True,
+         written_as="cedar.processing.ComponentMultiply"),
+)
+# fmt: on
 # couplings without a step of their own in the table, written as the step they come from
 EXTRA_WRITERS: dict[type, tuple[str, Callable[..., Any]]] = {
     FieldConvolution: ("cedar.processing.steps.Convolution", c.write_field_convolution),
@@ -174,11 +171,12 @@ def _index(
     by_name: dict[str, CedarStepType] = {}
     by_engine_type: dict[type, CedarStepType] = {}
     for row in table:
-        if row.name in by_name:
-            raise ValueError(f"cedar step table: '{row.name}' appears twice")
+        for name in (row.name, *row.aliases):
+            if name in by_name:
+                raise ValueError(f"cedar step table: '{name}' appears twice")
+            by_name[name] = row
         if row.role not in ROLES:
             raise ValueError(f"cedar step table: '{row.name}' has an unknown role {row.role!r}")
-        by_name[row.name] = row
         if row.engine_type is not None and row.write is not None:
             if row.engine_type in by_engine_type:
                 raise ValueError(
@@ -202,7 +200,7 @@ def writer_for(obj: object) -> tuple[str, Callable[..., Any], tuple[str, ...]] |
     for cls in type(obj).__mro__:
         row = _BY_ENGINE_TYPE.get(cls)
         if row is not None:
-            return row.name, row.write, row.outputs
+            return row.written_as or row.name, row.write, row.outputs
         if cls in EXTRA_WRITERS:
             name, write = EXTRA_WRITERS[cls]
             return name, write, STEPS[name].outputs
@@ -210,5 +208,5 @@ def writer_for(obj: object) -> tuple[str, Callable[..., Any], tuple[str, ...]] |
 
 
 def supported_types() -> list[CedarStepType]:
-    """Every row, in table order (for the README list and the round-trip test)."""
-    return list(TABLE)
+    """Every cedar row, in table order (for the README list and the round-trip test)."""
+    return [row for row in TABLE if row.name.startswith("cedar.")]
