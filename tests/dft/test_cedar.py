@@ -57,7 +57,8 @@ def test_working_memory_example_holds_its_peak_after_input_removal():
     arch.run(duration=300.0)
     arch["item"].amplitude = 0.0
     arch.run(duration=1000.0)
-    assert peak_positions(arch["memory"].activation) == [60]
+    peaks = peak_positions(arch["memory"].activation)
+    assert len(peaks) == 1 and abs(peaks[0] - 60) <= 1  # held where the item was (noise: +-1)
 
 
 def test_elementary_behaviour_cos_switches_the_intention_off():

@@ -22,6 +22,7 @@ from .errors import (
     UnknownElementError,
     WiringError,
 )
+from .noise import NormalStream
 from .parameters import Parametrised, modification_stamp
 
 if TYPE_CHECKING:
@@ -60,9 +61,10 @@ class Architecture:
     """A DFT architecture: add elements, connect them, ``run()``.
 
     Time is in milliseconds; ``dt`` is the Euler step. All elements are updated synchronously
-    from the state of the previous step. One seeded random generator drives all noise, so the
-    same ``seed`` gives the same run, bit for bit. Parameters of any element or coupling may be
-    changed between ``run()`` calls; the architecture recompiles and keeps its state.
+    from the state of the previous step. One seeded normal stream (:mod:`intentio.dft.noise`)
+    drives all noise, so the same ``seed`` gives the same run, bit for bit, on both backends.
+    Parameters of any element or coupling may be changed between ``run()`` calls; the
+    architecture recompiles and keeps its state.
     """
 
     def __init__(
@@ -88,7 +90,7 @@ class Architecture:
         self._structure_changed = True
         self._compiled_stamp = -1
         self._compiled_fingerprint: tuple[int, ...] = ()
-        self.rng = np.random.Generator(np.random.SFC64(seed))
+        self.noise = NormalStream(seed)
         self._time_base = 0.0
         self._step_base = 0
         self.step_count = 0
@@ -338,7 +340,7 @@ class Architecture:
                 element.sigmoid.apply(element._activation, out=element._output)
             if element.kind == "processing":
                 element.reset()
-        self.rng = np.random.Generator(np.random.SFC64(self.seed))
+        self.noise.reset()
         self.step_count = self._step_base = 0
         self._time_base = 0.0
         for recorder in self._recorders:

@@ -3,8 +3,8 @@
 One function, compiled once per machine and cached, executes a *program*: rows of integer
 operands (``ops``) and float operands (``fops``) acting on one flat float64 memory ``M`` that
 holds every state, output, input sum and temporary of the architecture. Index maps
-(projections, flips) live in ``idx``, matrices and kernels in ``mats``. Noise rows are drawn by
-numpy beforehand, so both backends consume the same random numbers.
+(projections, flips) live in ``idx``, matrices and kernels in ``mats``. Noise rows are drawn
+beforehand from the architecture's normal stream, so both backends consume the same numbers.
 """
 
 from __future__ import annotations

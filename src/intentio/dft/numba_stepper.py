@@ -5,7 +5,7 @@ fields and every gain, projection, flip, weight matrix and multiplication run in
 :func:`~intentio.dft.numba_kernels.run_program`, many steps per call. Lateral interactions of
 2-D/3-D (and FFT-sized 1-D) fields and the convolution couplings stay numpy code (BLAS and FFT
 beat hand loops there); when an architecture has any, the interpreter runs one step per call
-after them. Noise rows are drawn by the architecture's numpy generator in the same layout as the
+after them. Noise rows come from the architecture's normal stream in the same layout as the
 reference stepper, so both backends agree to rounding error.
 """
 
@@ -519,7 +519,7 @@ class NumbaStepper:
                 block = min(block, r.every - arch.step_count % r.every)
             noise = self.noise_buffer[:block]
             if self.noise_size:
-                arch.rng.standard_normal(out=noise)
+                arch.noise.fill(noise)
             if self.per_step:
                 for i in range(block):
                     self._numpy_phase()

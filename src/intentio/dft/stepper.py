@@ -336,7 +336,7 @@ class NumpyStepper:
     def run(self, steps: int) -> None:
         """Advance the architecture by ``steps`` Euler steps."""
         arch = self.architecture
-        rng = arch.rng
+        noise_source = arch.noise
         recorders = arch._recorders
         for recorder in recorders:
             recorder.begin()
@@ -362,7 +362,7 @@ class NumpyStepper:
                     x = apply(x)
                 np.add(target, x, out=target)
             if noise.size:
-                rng.standard_normal(out=noise)
+                noise_source.fill(noise)
             for group in groups:
                 group.update()
             for trace in traces:
