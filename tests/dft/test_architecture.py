@@ -148,7 +148,8 @@ def test_projection_with_wrong_sizes_is_refused():
     arch = Architecture()
     arch.add(NeuralField("a", sizes=(30, 10)))
     arch.add(NeuralField("b", sizes=(20,)))
-    with pytest.raises(ShapeMismatchError, match="30 samples"):
+    # a kept dimension keeps its size (cedar's rule), so 30 samples arrive where 20 fit
+    with pytest.raises(ShapeMismatchError, match=r"arrives with shape \(30,\).*'b' has shape"):
         arch.connect("a", "b", Projection((0, None), (20,)))
 
 

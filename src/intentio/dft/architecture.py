@@ -171,7 +171,8 @@ class Architecture:
         if connection.target.kind == "processing":
             return  # it takes the shape of its inputs; checked when it is compiled
         target_shape = connection.target.shape if connection.slot == "input" else ()
-        if shape != target_shape and shape != ():
+        single = int(np.prod(shape)) == 1 and target_shape == ()  # cedar's 1x1 is 0-D
+        if shape != target_shape and shape != () and not single:
             raise ShapeMismatchError(
                 f"connection {connection.describe()}: the input arrives with shape {shape} "
                 f"({' -> '.join(trail)}) but '{connection.target.name}' has shape "

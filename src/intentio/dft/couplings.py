@@ -27,6 +27,13 @@ DROPPED = 4294967295  # cedar's sentinel for a dimension that a projection compr
 COMPRESSIONS = {"sum": np.sum, "max": np.max, "mean": np.mean, "min": np.min}
 
 
+def to_scalar_target(shape: tuple[int, ...], target_shape: tuple[int, ...]) -> Apply | None:
+    """A single-sample result (cedar's 1x1) going into a 0-D target is taken as a scalar."""
+    if target_shape == () and shape != () and int(np.prod(shape)) == 1:
+        return lambda x: x.reshape(())
+    return None
+
+
 class Coupling(Parametrised):
     """Base class of couplings."""
 
@@ -79,7 +86,8 @@ class Projection(Coupling):
 
     ``dimension_mapping[i]`` is the output dimension that input dimension ``i`` goes to, or
     ``None`` (cedar: 4294967295) to compress it with ``compression`` ('sum', 'max', 'mean',
-    'min'). Output dimensions that no input maps to are filled by repetition (expansion).
+    'min'). Output dimensions that no input maps to are filled by repetition (expansion) to
+    their ``output_sizes``; a mapped output dimension has the size of its input dimension.
     """
 
     parameters = ("dimension_mapping", "output_sizes", "compression")
@@ -113,13 +121,13 @@ class Projection(Coupling):
                 f"Projection: dimension_mapping has {len(self.dimension_mapping)} entries but the "
                 f"input is {len(input_shape)}-D {input_shape}; give one entry per input dimension"
             )
+        # as cedar: a mapped output dimension takes the size of its input dimension;
+        # output_sizes only sizes the dimensions that are expanded
+        sizes = list(self.output_sizes)
         for i, m in enumerate(self.dimension_mapping):
-            if m is not None and input_shape[i] != self.output_sizes[m]:
-                raise ShapeMismatchError(
-                    f"Projection: input dimension {i} has {input_shape[i]} samples but output "
-                    f"dimension {m} has {self.output_sizes[m]}; use matching sizes"
-                )
-        return self.output_sizes
+            if m is not None:
+                sizes[m] = input_shape[i]
+        return tuple(sizes)
 
     def build(self, input_shape, architecture, dtype):
         self.output_shape(input_shape)
@@ -130,7 +138,7 @@ class Projection(Coupling):
         reduce = COMPRESSIONS[self.compression]
         reduced_shape = tuple(n for i, n in enumerate(input_shape) if i not in dropped)
         buffer = np.empty(reduced_shape, dtype=dtype)
-        out_shape = self.output_sizes
+        out_shape = self.output_shape(input_shape)
         identity_order = order == tuple(range(len(order)))
 
         def apply(x):

@@ -36,7 +36,7 @@ REDUCE_ALL = 17
 MATMUL_ADD = 18
 SEPARABLE2D = 19
 REDUCE_AXIS = 20
-ABS_SIGMOID, EXP_SIGMOID, HEAVISIDE, SEMILINEAR = 0, 1, 2, 3
+ABS_SIGMOID, EXP_SIGMOID, HEAVISIDE, SEMILINEAR, LINEAR = 0, 1, 2, 3, 4
 SUM, MAX, MIN, MEAN = 0, 1, 2, 3
 WIDTH = 10  # integer operands per op (opcode included)
 
@@ -222,6 +222,9 @@ def run_program(M, ops, fops, idx, mats, noise, steps, time_base, first_step, dt
                 elif kind == SEMILINEAR:
                     for i in range(n):
                         d[i] = threshold if s[i] < threshold else threshold + beta * s[i]
+                elif kind == LINEAR:
+                    for i in range(n):
+                        d[i] = beta * s[i] + threshold
                 else:
                     for i in range(n):
                         d[i] = 1.0 if s[i] > threshold else 0.0

@@ -24,12 +24,19 @@ from .couplings import (
     Projection,
     StaticGain,
     WeightMatrix,
+    to_scalar_target,
 )
 from .field import NeuralField
 from .memory import Preshape
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
 from .processing import Processing, ProcessingPlan, processing_order
-from .sigmoids import AbsSigmoid, ExpSigmoid, HeavisideSigmoid, SemiLinearSigmoid
+from .sigmoids import (
+    AbsSigmoid,
+    ExpSigmoid,
+    HeavisideSigmoid,
+    LinearSigmoid,
+    SemiLinearSigmoid,
+)
 from .sources import TimedBoost
 from .stepper import _group_key, _is_constant
 
@@ -311,6 +318,9 @@ class NumbaStepper:
             for coupling in c.couplings:
                 chain.append(coupling.build(shape, architecture, np.float64))
                 shape = tuple(coupling.resolve_shape(shape, architecture))
+            squeeze = to_scalar_target(shape, c.target.shape if c.slot == "input" else ())
+            if squeeze is not None:
+                chain.append(squeeze)
             source = c.source.activation if c.read == "activation" else c.source.output
             target = self.view(self.ext, c.target.name, c.target.shape)
             self.numpy_closures.append((source, tuple(chain), target))
@@ -343,6 +353,8 @@ class NumbaStepper:
                 for coupling in c.couplings:
                     x = coupling.build(shape, arch, np.float64)(x)
                     shape = tuple(coupling.resolve_shape(shape, arch))
+                if to_scalar_target(shape, c.target.shape) is not None:
+                    x = np.reshape(x, ())
                 self._constants[c.target.name].append(np.array(x, dtype=float))
 
     def _constant_value(self, name: str) -> np.ndarray:
@@ -378,6 +390,8 @@ class NumbaStepper:
             kind = k.EXP_SIGMOID
         elif isinstance(s, SemiLinearSigmoid):
             kind = k.SEMILINEAR
+        elif isinstance(s, LinearSigmoid):
+            kind = k.LINEAR
         elif isinstance(s, HeavisideSigmoid):
             kind = k.HEAVISIDE
         else:  # pragma: no cover - every sigmoid of the engine has an op

@@ -26,6 +26,7 @@ class Product(Processing):
     input_slots = ("operands",)
     separate_slots = ("operands",)
     required_slots = ("operands",)
+    shape_slot = "operands"
 
     def output_shape(self, shapes):
         arrays = [s for s in shapes["operands"] if not _scalar(s)]
@@ -115,6 +116,8 @@ class Clamp(Processing):
 class Norm(Processing):
     """cedar.processing.steps.Norm: the L2 norm of the input, 0-D."""
 
+    shape_slot = None
+
     def output_shape(self, shapes):
         return ()
 
@@ -158,6 +161,7 @@ class ScalarDivision(Processing):
 
     input_slots = ("matrix", "divisor")
     required_slots = ("matrix", "divisor")
+    shape_slot = "matrix"
     parameters = ("treat_zero", "zero_replacement")
 
     def __init__(self, name: str, treat_zero: bool = True, zero_replacement: float = 1e-6) -> None:
@@ -186,6 +190,7 @@ class RateToSpaceCode(Processing):
     code input ``r`` (one value per dimension)."""
 
     parameters = ("sizes", "amplitude", "sigmas", "lower", "upper", "cyclic")
+    shape_slot = None
 
     def __init__(
         self, name, sizes, amplitude=1.0, sigmas=(3.0,), lower=(0.0,), upper=(1.0,), cyclic=False
@@ -227,6 +232,7 @@ class SpaceToRateCode(Processing):
     a step that ``s`` makes unstable is split into stable sub-steps (summed in closed form)."""
 
     parameters = ("lower", "upper", "tau", "jump")
+    shape_slot = None
 
     def __init__(self, name, lower=0.0, upper=1.0, tau=100.0, jump=False) -> None:
         super().__init__(name)
@@ -255,3 +261,48 @@ class SpaceToRateCode(Processing):
             geometric = (1 - v**steps) / (1 - v) if v != 1.0 else steps
             self._x = v_rest * (v**steps * x0 + h * o / tau * geometric) + rest * o / tau
         out[...] = self._x
+
+
+class KernelConvolution(Processing):
+    """cedar's Convolution whose kernel arrives processed: ``matrix`` convolved with
+    ``kernel`` each step ('same' mode, the kernel anchored at its centre ``size // 2``; zero
+    or cyclic border), as :class:`~intentio.dft.couplings.FieldConvolution` computes it."""
+
+    input_slots = ("matrix", "kernel")
+    required_slots = ("matrix", "kernel")
+    shape_slot = "matrix"
+    parameters = ("border",)
+
+    def __init__(self, name: str, border: str = "zero") -> None:
+        super().__init__(name)
+        if border not in ("zero", "cyclic"):
+            raise ParameterError(f"KernelConvolution '{name}': border must be 'zero' or 'cyclic'")
+        self.border = border
+
+    def output_shape(self, shapes):
+        matrix, kernel = shapes["matrix"][0], shapes["kernel"][0]
+        if len(kernel) != len(matrix) and int(np.prod(kernel)) != 1:
+            raise ShapeMismatchError(
+                f"KernelConvolution '{self.name}': a {len(kernel)}-D kernel {kernel} for a "
+                f"{len(matrix)}-D matrix {matrix}; use equal dimensionality"
+            )
+        return matrix
+
+    def compute(self, inputs, out, dt):
+        import scipy.signal
+
+        x, k = inputs["matrix"][0], inputs["kernel"][0]
+        if k.ndim != x.ndim:
+            np.multiply(x, float(k.reshape(-1)[0]), out=out)
+            return
+        if self.border == "cyclic":
+            wrapped = np.zeros(x.shape)
+            grids = np.meshgrid(
+                *[(np.arange(m) - m // 2) % n for m, n in zip(k.shape, x.shape)], indexing="ij"
+            )
+            np.add.at(wrapped, tuple(grids), k)
+            spectrum = np.fft.rfftn(x) * np.fft.rfftn(wrapped)
+            out[...] = np.fft.irfftn(spectrum, s=x.shape)
+            return
+        full = scipy.signal.fftconvolve(x, k, mode="full") if x.size else x
+        out[...] = full[tuple(slice(m // 2, m // 2 + n) for m, n in zip(k.shape, x.shape))]

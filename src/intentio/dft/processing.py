@@ -36,6 +36,7 @@ class Processing(Element):
     input_slots: tuple[str, ...] = ("input",)
     separate_slots: tuple[str, ...] = ()
     required_slots: tuple[str, ...] = ("input",)
+    shape_slot: str | None = "input"  # the output has the shape of this input (None: its own)
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
@@ -64,7 +65,8 @@ class Processing(Element):
                 f"{missing}; connect an input"
             )
         for slot, arriving in shapes.items():
-            if slot not in self.separate_slots and len(set(arriving)) > 1:
+            distinct = {() if int(np.prod(s)) == 1 else s for s in arriving}
+            if slot not in self.separate_slots and len(distinct) > 1:
                 raise ShapeMismatchError(
                     f"{type(self).__name__} '{self.name}': the inputs of slot '{slot}' have "
                     f"different shapes {sorted(set(arriving))}; they are summed, so give them "
@@ -175,6 +177,8 @@ class ProcessingPlan:
             for apply in chain:
                 x = apply(x)
             target = buffers[slot][index]
+            if x.shape != target.shape and x.size == target.size:
+                x = x.reshape(target.shape)  # cedar's 1x1 and 0-D are one thing
             if slot in self.step.separate_slots:
                 target[...] = x
             else:

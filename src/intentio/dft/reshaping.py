@@ -189,12 +189,14 @@ class VectorEntry(Coupling):
 
 
 class VectorComponent(Coupling):
-    """Entry ``index`` of a vector, 0-D (one output slot of cedar's VectorToScalars)."""
+    """Entry ``index`` of a vector, 0-D (one output slot of cedar's VectorToScalars, whose
+    vector has ``size`` entries)."""
 
-    parameters = ("index",)
+    parameters = ("index", "size")
 
-    def __init__(self, index: int) -> None:
+    def __init__(self, index: int, size: int | None = None) -> None:
         self.index = int(index)
+        self.size = int(size) if size is not None else self.index + 1
 
     def output_shape(self, input_shape):
         if self.index >= int(np.prod(input_shape)):

@@ -17,6 +17,7 @@ class Sigmoid(Parametrised):
 
     parameters = ("beta", "threshold")
     cedar_name = ""
+    cedar_keys = ("beta", "threshold")  # the names of beta and threshold in cedar files
 
     def __init__(self, beta: float = 100.0, threshold: float = 0.0) -> None:
         self.beta = float(beta)
@@ -121,4 +122,24 @@ class SemiLinearSigmoid(Sigmoid):
         np.multiply(u, beta, out=out)
         out += threshold
         np.copyto(out, np.broadcast_to(threshold, out.shape), where=below)
+        return out
+
+
+class LinearSigmoid(Sigmoid):
+    """cedar's LinearTransferFunction: ``factor * u + offset`` (stored as ``beta`` and
+    ``threshold``; cedar's defaults 1 and 0)."""
+
+    cedar_name = "cedar.aux.math.LinearTransferFunction"
+    cedar_keys = ("factor", "offset")
+
+    def __init__(self, beta: float = 1.0, threshold: float = 0.0) -> None:
+        super().__init__(beta, threshold)
+
+    def apply(self, u, out=None, beta=None, threshold=None, scratch=None):
+        beta = self.beta if beta is None else beta
+        threshold = self.threshold if threshold is None else threshold
+        if out is None:
+            out = np.empty_like(u)
+        np.multiply(u, beta, out=out)
+        out += threshold
         return out

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .convolution import ConvolutionOperator
-from .couplings import StaticGain, WeightMatrix
+from .couplings import StaticGain, WeightMatrix, to_scalar_target
 from .field import NeuralField
 from .memory import Preshape
 from .processing import Processing, ProcessingPlan, processing_order
@@ -317,6 +317,9 @@ class NumpyStepper:
             for coupling in c.couplings:
                 chain.append(coupling.build(shape, architecture, dtype))
                 shape = tuple(coupling.resolve_shape(shape, architecture))
+            squeeze = to_scalar_target(shape, c.target.shape if c.slot == "input" else ())
+            if squeeze is not None:
+                chain.append(squeeze)
             source_array = c.source.activation if c.read == "activation" else c.source.output
             target_key = c.target.name if c.slot == "input" else (c.target.name, c.slot)
             if _is_constant(c) and c.slot == "input":

@@ -63,11 +63,24 @@ def read_projection(step: Step, path: str, in_slot: str, out_slot: str) -> Coupl
         raise CedarFormatError(
             f"{where}: 'compression type' {compression!r} is not one of {sorted(COMPRESSION_IN)}"
         )
-    return Projection(
-        mapping,
-        [int(s) for s in _numbers(p.get("output dimension sizes"), where)],
-        COMPRESSION_IN[compression],
-    )
+    sizes = [int(s) for s in _numbers(p.get("output dimension sizes"), where)]
+    _check_mapping(mapping, len(sizes), where)
+    return Projection(mapping, sizes, COMPRESSION_IN[compression])
+
+
+def _check_mapping(mapping: list[int | None], outputs: int, where: str) -> None:
+    """cedar's rule: fewer input than output dimensions drop none; more inputs drop exactly
+    the excess; no two inputs go to one output."""
+    kept = [m for m in mapping if m is not None]
+    drops = len(mapping) - len(kept)
+    excess = max(len(mapping) - outputs, 0)
+    if drops != excess or len(set(kept)) != len(kept) or any(m >= outputs for m in kept):
+        raise CedarFormatError(
+            f"{where}: the dimension mapping {['drop' if m is None else m for m in mapping]} "
+            f"does not fit {len(mapping)} input and {outputs} output dimensions (cedar refuses "
+            f"it too): drop exactly {excess} input dimension(s) and send the others to "
+            "distinct output dimensions"
+        )
 
 
 def write_projection(c: Projection, name: str) -> Written:
@@ -111,7 +124,7 @@ def route_convolution(ctx, step: Step, in_slot: str, out_slot: str) -> list[Coup
     options = step.params.get("convolution") or Obj([])
     return [
         FieldConvolution(
-            source,
+            ctx.element_name(source, slot),
             mode="full" if options.get("mode", "Same") == "Full" else "same",
             border=_border(step.params.get("convolution"), f"step '{step.name}'"),
         )
@@ -170,7 +183,11 @@ def route_multiply(ctx, step: Step, in_slot: str, out_slot: str) -> list[Couplin
     carrier = ctx.multiply_carrier(step.name, operands)
     if carrier is None or operands[carrier] != ctx.arriving:
         return None
-    return [ComponentMultiply(o) for i, (o, _) in enumerate(operands) if i != carrier]
+    return [
+        ComponentMultiply(ctx.element_name(o, slot))
+        for i, (o, slot) in enumerate(operands)
+        if i != carrier
+    ]
 
 
 def write_multiply(c: ComponentMultiply, name: str) -> Written:
@@ -262,9 +279,10 @@ def write_vector_entry(c: VectorEntry, name: str) -> Written:
 
 def read_vector_to_scalars(step: Step, path: str, in_slot: str, out_slot: str) -> Coupling:
     """cedar.processing.VectorToScalars: output slot 'scalar i' is entry i."""
-    return VectorComponent(_slot_index(out_slot, "scalar ", f"{path}: step '{step.name}'"))
+    size = int(_number(step, "number of vector entries", 3, path))
+    return VectorComponent(_slot_index(out_slot, "scalar ", f"{path}: step '{step.name}'"), size)
 
 
 def write_vector_component(c: VectorComponent, name: str) -> Written:
-    params = {"name": name, "number of vector entries": str(c.index + 1)}
+    params = {"name": name, "number of vector entries": str(c.size)}
     return params, "input vector", f"scalar {c.index}", []

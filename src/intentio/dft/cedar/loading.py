@@ -9,6 +9,7 @@ with the chain of couplings met on the way.
 from __future__ import annotations
 
 import os
+from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -64,6 +65,13 @@ class Context:
             return indirect[0]
         sizes = [self.size_of(s) for s, _ in operands]
         return sizes.index(max(sizes))
+
+    def element_name(self, name: str, slot: str) -> str:
+        """The element an output slot is read from: the step itself, or for an unsupported
+        step with several output slots in use, its placeholder ``'step.slot'``."""
+        if lookup(self.graph.steps[name].type) is None and len(_out_slots(self.graph, name)) > 1:
+            return f"{name}.{slot}"
+        return name
 
     def size_of(self, name: str) -> int:
         sizes = self.graph.steps[name].params.get("sizes")
@@ -122,11 +130,18 @@ def _walk(
             else:
                 row = lookup(step.type)
                 ctx.arriving = (src, src_slot)
-                if row.route is not None:
-                    added = row.route(ctx, step, dst_slot, out_slot)
-                else:
-                    made = row.read(step, ctx.path, dst_slot, out_slot)
-                    added = [] if made is None else [made]
+                try:
+                    if row.route is not None:
+                        added = row.route(ctx, step, dst_slot, out_slot)
+                    else:
+                        made = row.read(step, ctx.path, dst_slot, out_slot)
+                        added = [] if made is None else [made]
+                except CedarFormatError:
+                    raise
+                except DFTError as exc:
+                    raise CedarFormatError(
+                        f"{ctx.path}: step '{dst}' ({step.type}): {exc}"
+                    ) from None
             if added is None:
                 continue  # another input of this step carries the path
             yield from _walk(ctx, roles, dst, out_slot, [*couplings, *added], (*seen, dst), sinks)
@@ -240,16 +255,43 @@ def _slot_allowed(outputs: tuple[str, ...], slot: str) -> bool:
 
 
 def _connect(arch: Architecture, ctx: Context, routes: list[Route], element_of) -> None:
-    for r in routes:
-        target = arch[r.target]
-        if r.slot not in target.input_slots:
+    """Connect every route; those into a processing element before those out of it (its
+    shape comes from its inputs)."""
+    resolved = [(r, *element_of(r.source, r.source_slot)) for r in routes]
+    pending_into = Counter(r.target for r, _, _ in resolved if arch[r.target].kind == "processing")
+    waiting = resolved
+    while waiting:
+        ready = [w for w in waiting if all(pending_into[d] == 0 for d in _reads(w))]
+        if not ready:
+            names = sorted({w[1] for w in waiting})
             raise CedarFormatError(
-                f"{ctx.path}: connection into '{r.target}.{r.slot}': "
-                f"{type(target).__name__} '{r.target}' has the input slots "
-                f"{list(target.input_slots)}"
+                f"{ctx.path}: processing steps {names} feed each other without a field in between"
             )
-        source, read = element_of(r.source, r.source_slot)
-        try:
-            arch.connect(source, target, *r.couplings, read=read, slot=r.slot)
-        except DFTError as exc:
-            raise CedarFormatError(f"{ctx.path}: {exc}") from None
+        for r, source, read in ready:
+            _connect_one(arch, ctx, r, source, read)
+            if arch[r.target].kind == "processing":
+                pending_into[r.target] -= 1
+        waiting = [w for w in waiting if w not in ready]
+
+
+def _reads(waiting: tuple[Route, str, str]) -> list[str]:
+    """The elements whose shape a route needs: its source and what its couplings read."""
+    route, source, _ = waiting
+    names = [source]
+    for coupling in route.couplings:
+        names += [e if isinstance(e, str) else e.name for e in coupling.referenced_elements()]
+    return names
+
+
+def _connect_one(arch: Architecture, ctx: Context, r: Route, source: str, read: str) -> None:
+    target = arch[r.target]
+    if r.slot not in target.input_slots:
+        raise CedarFormatError(
+            f"{ctx.path}: connection into '{r.target}.{r.slot}': "
+            f"{type(target).__name__} '{r.target}' has the input slots "
+            f"{list(target.input_slots)}"
+        )
+    try:
+        arch.connect(source, target, *r.couplings, read=read, slot=r.slot)
+    except DFTError as exc:
+        raise CedarFormatError(f"{ctx.path}: {exc}") from None

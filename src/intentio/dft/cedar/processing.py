@@ -6,6 +6,7 @@ from __future__ import annotations
 from ..operations import (
     AddConstant,
     Clamp,
+    KernelConvolution,
     Norm,
     Normalization,
     Product,
@@ -16,7 +17,37 @@ from ..operations import (
 )
 from ..sigmoids import AbsSigmoid
 from .format import CedarFormatError, Step
-from .values import _flag, _list, _number, _numbers, _s, _sigmoid, _sigmoid_json, _sizes
+from .values import (
+    _border,
+    _convolution_json,
+    _flag,
+    _list,
+    _number,
+    _numbers,
+    _s,
+    _sigmoid,
+    _sigmoid_json,
+    _sizes,
+)
+
+
+def convolution_needs_element(ctx, step: Step) -> bool:
+    """A Convolution whose kernel comes through other steps convolves two signals."""
+    kernels = ctx.operands(step.name, "kernel")
+    return bool(kernels) and not ctx.is_element_output(*kernels[0])
+
+
+def read_kernel_convolution(step: Step, path: str) -> KernelConvolution:
+    """cedar's Convolution as an element (see :func:`convolution_needs_element`)."""
+    where = f"{path}: step '{step.name}'"
+    options = step.params.get("convolution")
+    if options is not None and options.get("mode", "Same") != "Same":
+        raise CedarFormatError(f"{where}: a processed kernel needs the 'Same' mode")
+    return KernelConvolution(step.name, _border(options, where))
+
+
+def write_kernel_convolution(e: KernelConvolution) -> dict:
+    return {"name": e.name, "kernels": "", "convolution": _convolution_json(e.border)}
 
 
 def multiply_needs_element(ctx, step: Step) -> bool:

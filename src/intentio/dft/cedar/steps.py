@@ -31,6 +31,7 @@ from ..memory import Preshape
 from ..operations import (
     AddConstant,
     Clamp,
+    KernelConvolution,
     Norm,
     Normalization,
     Product,
@@ -116,7 +117,8 @@ TABLE: tuple[CedarStepType, ...] = (
     _row("cedar.processing.Projection", "processing", ["output"], ["input"],
          c.read_projection, Projection, c.write_projection),
     _row("cedar.processing.steps.Convolution", "processing", ["result"], ["matrix", "kernel"],
-         c.read_convolution, Convolution, c.write_convolution, route=c.route_convolution),
+         c.read_convolution, Convolution, c.write_convolution, route=c.route_convolution,
+         as_element=p.convolution_needs_element, read_element=p.read_kernel_convolution),
     _row("cedar.processing.Flip", "processing", ["output"], ["input"],
          c.read_flip, Flip, c.write_flip),
     _row("cedar.processing.steps.Sum", "processing", ["sum"], ["terms"], c.read_identity),
@@ -153,7 +155,10 @@ TABLE: tuple[CedarStepType, ...] = (
          p.read_rate_to_space, RateToSpaceCode, p.write_rate_to_space, element=True),
     _row("cedar.dynamics.SpaceToRateCode", "processing", ["output"], ["input"],
          p.read_space_to_rate, SpaceToRateCode, p.write_space_to_rate, element=True),
-    # a Product element is written as the ComponentMultiply it came from
+    # elements written as the cedar step they came from
+    _row("intentio.KernelConvolution", "processing", ["result"], ["matrix", "kernel"],
+         p.read_kernel_convolution, KernelConvolution, p.write_kernel_convolution,
+         element=True, written_as="cedar.processing.steps.Convolution"),
     _row("intentio.Product", "processing", ["product"], ["operands"],
          p.read_product, Product, p.write_product, element=True,
          written_as="cedar.processing.ComponentMultiply"),

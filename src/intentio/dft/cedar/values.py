@@ -6,11 +6,19 @@ import json
 from typing import Any
 
 from ..kernels import BoxKernel, GaussKernel, Kernel
-from ..sigmoids import AbsSigmoid, ExpSigmoid, HeavisideSigmoid, SemiLinearSigmoid, Sigmoid
+from ..sigmoids import (
+    AbsSigmoid,
+    ExpSigmoid,
+    HeavisideSigmoid,
+    LinearSigmoid,
+    SemiLinearSigmoid,
+    Sigmoid,
+)
 from .format import CedarFormatError, Obj, Step
 
 SIGMOIDS: dict[str, type[Sigmoid]] = {
-    cls.cedar_name: cls for cls in (AbsSigmoid, ExpSigmoid, HeavisideSigmoid, SemiLinearSigmoid)
+    cls.cedar_name: cls
+    for cls in (AbsSigmoid, ExpSigmoid, HeavisideSigmoid, SemiLinearSigmoid, LinearSigmoid)
 }
 SIGMOID_ALIASES = {
     alias: cls.cedar_name
@@ -103,10 +111,18 @@ def _sigmoid(obj: Any, where: str, default: Sigmoid) -> Sigmoid:
         raise CedarFormatError(
             f"{where}: sigmoid type {kind!r} is not supported; use one of {sorted(SIGMOIDS)}"
         )
-    return SIGMOIDS[kind](
-        beta=float(obj.get("beta", default.beta)),
-        threshold=float(obj.get("threshold", default.threshold)),
-    )
+    cls = SIGMOIDS[kind]
+    beta_key, threshold_key = cls.cedar_keys
+    defaults = cls() if type(default) is not cls else default
+    try:
+        return cls(
+            beta=float(obj.get(beta_key, defaults.beta)),
+            threshold=float(obj.get(threshold_key, defaults.threshold)),
+        )
+    except (TypeError, ValueError):
+        raise CedarFormatError(
+            f"{where}: sigmoid {beta_key}/{threshold_key} must be numbers"
+        ) from None
 
 
 def _border(obj: Any, where: str) -> str:
@@ -191,10 +207,11 @@ def _kernels_json(kernels) -> Pairs | str:
 
 
 def _sigmoid_json(sigmoid: Sigmoid) -> dict:
+    beta_key, threshold_key = sigmoid.cedar_keys
     return {
         "type": sigmoid.cedar_name,
-        "threshold": _s(sigmoid.threshold),
-        "beta": _s(sigmoid.beta),
+        threshold_key: _s(sigmoid.threshold),
+        beta_key: _s(sigmoid.beta),
     }
 
 

@@ -1,0 +1,135 @@
+"""Load and run every cedar architecture file under a directory; report what works.
+
+Run: ``python benchmarks/cedar_files.py DIR [--steps 200] [--backend numpy|numba]``.
+``DIR`` holds cedar JSON files, e.g. exported from a snapshot of cedar's own repository::
+
+    git -C <mirror of cedar/cedar> archive HEAD resources examples tests | tar -x -C DIR
+
+(the files are third-party data: keep them out of this repository). JSON files that are not
+architectures (robot configurations, editor settings) are skipped. Each architecture is loaded
+as it is (``unknown="error"``), else with its unsupported steps as placeholders
+(``unknown="external"``), then compiled and run for ``--steps`` Euler steps from rest with the
+file's own noise. A run *diverges* when an activation leaves +-1e6 or stops being finite.
+Prints one Markdown row per file, totals, and the unsupported step types by number of files.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+import warnings
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+from intentio.dft import CedarFormatError, DFTError, UnsupportedStepError, load_cedar
+
+LIMIT = 1e6
+
+
+def is_architecture(path: Path) -> bool:
+    """A JSON object with steps or groups at its top (what cedar writes for architectures)."""
+    try:
+        document = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return False
+    return isinstance(document, dict) and any(
+        k in document for k in ("steps", "groups", "networks")
+    )
+
+
+def first_line(exc: BaseException) -> str:
+    text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return text.split(": ", 1)[-1][:110].replace("|", "/")
+
+
+def try_file(path: Path, steps: int, backend: str) -> dict:
+    """Load, compile and run one file; a dict of what happened."""
+    row: dict = {"file": path, "unsupported": []}
+    start = time.perf_counter()
+    try:
+        arch = load_cedar(path)
+        row["load"] = "as is"
+    except UnsupportedStepError as exc:
+        row["unsupported"] = [t for _, t, _ in exc.steps]
+        try:
+            arch = load_cedar(path, unknown="external")
+            row["load"] = "external"
+        except CedarFormatError as inner:
+            row.update(load="fails", error=first_line(inner))
+            return row
+        except Exception as inner:  # a bug of the engine: report it, keep going
+            row.update(load="crashes", error=f"{type(inner).__name__}: {first_line(inner)}")
+            return row
+    except CedarFormatError as exc:
+        row.update(load="fails", error=first_line(exc))
+        return row
+    except Exception as exc:  # a bug of the engine: report it, keep going
+        row.update(load="crashes", error=f"{type(exc).__name__}: {first_line(exc)}")
+        return row
+    row["load ms"] = (time.perf_counter() - start) * 1e3
+    row["elements"] = len(arch)
+    row["dt"] = arch.dt
+    arch.backend = backend
+    start = time.perf_counter()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            arch.compile()
+            arch.run(steps=steps)
+    except DFTError as exc:
+        row.update(run="fails", error=first_line(exc))
+        return row
+    except Exception as exc:  # a bug of the engine: report it, keep going
+        row.update(run="crashes", error=f"{type(exc).__name__}: {first_line(exc)}")
+        return row
+    row["run ms"] = (time.perf_counter() - start) * 1e3
+    states = [np.asarray(e.activation) for e in arch if e.has_state]
+    finite = all(np.all(np.isfinite(s)) and np.all(np.abs(s) < LIMIT) for s in states)
+    row["run"] = "runs" if finite else "diverges"
+    return row
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("directory", type=Path)
+    parser.add_argument("--steps", type=int, default=200)
+    parser.add_argument("--backend", default="numpy", choices=["numpy", "numba"])
+    args = parser.parse_args()
+    files = sorted(p for p in args.directory.rglob("*.json") if is_architecture(p))
+    rows = [try_file(p, args.steps, args.backend) for p in files]
+    print(f"## cedar files under {args.directory} ({args.steps} steps, {args.backend})\n")
+    print("| file | load | elements | dt ms | run | load ms | run ms | note |")
+    print("|---|---|---:|---:|---|---:|---:|---|")
+    for r in rows:
+        name = r["file"].relative_to(args.directory)
+        note = r.get("error", "")
+        if r["unsupported"] and not note:
+            note = "placeholders: " + ", ".join(
+                sorted({t.rsplit(".", 1)[-1] for t in r["unsupported"]})
+            )
+        print(
+            f"| {name} | {r['load']} | {r.get('elements', '')} | {r.get('dt', '')} | "
+            f"{r.get('run', '')} | {r.get('load ms', 0):.0f} | {r.get('run ms', 0):.0f} | {note} |"
+        )
+    loads = Counter(r["load"] for r in rows)
+    runs = Counter(r.get("run", "not run") for r in rows)
+    print(
+        f"\n{len(rows)} architecture files: {loads['as is']} load as they are, "
+        f"{loads['external']} with unknown='external', {loads['fails']} do not load"
+        f" ({loads['crashes']} crash); "
+        f"{runs['runs']} run {args.steps} steps, {runs['diverges']} diverge, "
+        f"{runs['fails']} fail at compile or run time."
+    )
+    by_type = Counter(t for r in rows for t in set(r["unsupported"]))
+    if by_type:
+        print("\n| unsupported step type | files |")
+        print("|---|---:|")
+        for step_type, count in by_type.most_common():
+            print(f"| {step_type} | {count} |")
+
+
+if __name__ == "__main__":
+    main()
