@@ -197,3 +197,51 @@ def test_round_trip_with_unsupported_steps_is_lossless(tmp_path):
     assert len(first.connections) == len(second.connections)
     inputs = second.metadata["cedar_steps"]["to robot"]["inputs"]
     assert [(i["source"], i["slot"]) for i in inputs] == [("arm", "input")]
+
+
+def test_placeholder_shape_read_back_through_processing_steps(tmp_path):
+    """A camera placeholder feeding a TransferFunction (same shape) and a Projection that only
+    reorders takes the shape the field needs; a MatrixSlice needs at least its upper bounds,
+    and two slices of one reader combine to the larger."""
+    steps = [
+        (TCP, {"name": "camera"}),
+        ("cedar.processing.TransferFunction", {"name": "tf"}),
+        (
+            "cedar.processing.Projection",
+            {
+                "name": "swap",
+                "dimension mapping": Pairs([("0", "1"), ("1", "0")]),
+                "output dimensionality": "2",
+                "output dimension sizes": ["3", "7"],
+            },
+        ),
+        field("retina", sizes=(3, 7)),
+        (TCP, {"name": "sensors"}),
+        (
+            "cedar.processing.MatrixSlice",
+            {"name": "left", "range lower": ["0"], "range upper": ["3"]},
+        ),
+        (
+            "cedar.processing.MatrixSlice",
+            {"name": "right", "range lower": ["5"], "range upper": ["8"]},
+        ),
+        ("cedar.processing.Norm", {"name": "norm"}),
+        field("l", sizes=(3,)),
+        field("n", sizes=()),
+    ]
+    connections = [
+        ("camera.out", "tf.input"),
+        ("tf.sigmoided output", "swap.input"),
+        ("swap.output", "retina.input"),
+        ("sensors.out", "left.matrix"),
+        ("left.slice", "l.input"),
+        ("sensors.out", "right.matrix"),
+        ("right.slice", "norm.input"),
+        ("norm.output", "n.input"),
+    ]
+    arch = load_cedar(cedar_file(tmp_path, steps, connections), unknown="external")
+    assert arch["camera"].shape == (7, 3)
+    assert arch["sensors"].shape == (8,)
+    by_name = {p["name"]: p["shape_from"] for p in arch.metadata["placeholders"]}
+    assert "via 'tf'" in by_name["camera"] and "largest" in by_name["sensors"]
+    arch.run(steps=3)

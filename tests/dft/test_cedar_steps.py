@@ -528,3 +528,96 @@ def test_round_trip_of_every_step_type(row, tmp_path):
     second.run(steps=5)
     assert np.any(first["out"].activation != 0)
     np.testing.assert_array_equal(first["out"].activation, second["out"].activation)
+
+
+def test_linear_transfer_function_of_a_field(tmp_path):
+    sigmoid = {"type": "cedar.aux.math.LinearTransferFunction", "factor": "2", "offset": "0.5"}
+    steps = [
+        gauss(amplitude=3.0),
+        field("f", **{"time scale": "1", "resting level": "-1", "sigmoid": sigmoid}),
+        out((10,)),
+    ]
+    connections = [("g.Gauss input", "f.input"), ("f.sigmoided activation", "out.input")]
+    arch = run(tmp_path, steps, connections, steps_to_run=3)
+    np.testing.assert_allclose(arch["out"].activation, 2 * (gauss_values(amplitude=3.0) - 1) + 0.5)
+
+
+def test_convolution_with_a_processed_kernel(tmp_path):
+    """The kernel of a Convolution comes through a StaticGain: the step convolves two signals
+    each step (same size, kernel centred at size // 2, zero border)."""
+    steps = [
+        (
+            CONST_VECTOR,
+            {
+                "name": "x",
+                "number of vector entries": "6",
+                "entries": ["0", "1", "0", "0", "2", "0"],
+            },
+        ),
+        (CONST_VECTOR, {"name": "k", "number of vector entries": "3", "entries": ["1", "2", "3"]}),
+        ("cedar.processing.StaticGain", {"name": "half", "gain factor": "0.5"}),
+        ("cedar.processing.steps.Convolution", {"name": "conv", "kernels": ""}),
+        out((6,)),
+    ]
+    connections = [
+        ("x.vector", "conv.matrix"),
+        ("k.vector", "half.input"),
+        ("half.output", "conv.kernel"),
+        ("conv.result", "out.input"),
+    ]
+    arch = run(tmp_path, steps, connections)
+    x, k = np.array([0, 1, 0, 0, 2, 0.0]), 0.5 * np.array([1, 2, 3.0])
+    np.testing.assert_allclose(arch["out"].activation, np.convolve(x, k, mode="same"))
+
+
+def test_single_sample_outputs_feed_nodes(tmp_path):
+    """cedar's 1x1 matrices are 0-D: a one-entry vector drives a node."""
+    steps = [
+        (CONST_VECTOR, {"name": "v", "number of vector entries": "1", "entries": ["2.5"]}),
+        ("cedar.processing.StaticGain", {"name": "gain", "gain factor": "2"}),
+        out(()),
+    ]
+    arch = run(tmp_path, steps, [("v.vector", "gain.input"), ("gain.output", "out.input")])
+    assert float(arch["out"].activation) == 5.0
+
+
+def test_projection_takes_mapped_sizes_from_its_input(tmp_path):
+    """cedar ignores 'output dimension sizes' for mapped dimensions: they keep the input's."""
+    steps = [
+        gauss(sizes=(4, 6, 5), centers=(1, 2, 3), sigma=(1.0, 1.0, 1.0)),
+        (
+            "cedar.processing.Projection",
+            {
+                "name": "p",
+                "dimension mapping": Pairs([("0", "4294967295"), ("1", "1"), ("2", "0")]),
+                "output dimensionality": "2",
+                "output dimension sizes": ["6", "5"],
+                "compression type": "SUM",
+            },
+        ),
+        out((5, 6)),
+    ]
+    arch = run(tmp_path, steps, [("g.Gauss input", "p.input"), ("p.output", "out.input")])
+    g = gauss_values((4, 6, 5), centers=(1, 2, 3), sigma=(1.0, 1.0, 1.0))
+    np.testing.assert_allclose(arch["out"].activation, g.sum(axis=0).T)
+
+
+def test_projection_mapping_that_cedar_refuses_is_refused(tmp_path):
+    from intentio.dft import CedarFormatError
+
+    steps = [
+        gauss(sizes=(4, 6), centers=(1, 2), sigma=(1.0, 1.0)),
+        (
+            "cedar.processing.Projection",
+            {
+                "name": "p",
+                "dimension mapping": Pairs([("0", "0"), ("1", "0")]),
+                "output dimensionality": "1",
+                "output dimension sizes": ["4"],
+            },
+        ),
+        out((4,)),
+    ]
+    path = cedar_file(tmp_path, steps, [("g.Gauss input", "p.input"), ("p.output", "out.input")])
+    with pytest.raises(CedarFormatError, match=r"step 'p'.*drop exactly 1 input dimension"):
+        load_cedar(path)

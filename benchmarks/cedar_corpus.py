@@ -1,6 +1,6 @@
 """Load and run every cedar architecture file under a directory; report what works.
 
-Run: ``python benchmarks/cedar_files.py DIR [--steps 200] [--backend numpy|numba]``.
+Run: ``python benchmarks/cedar_corpus.py DIR [--steps 200] [--backend numpy|numba]``.
 ``DIR`` holds cedar JSON files, e.g. exported from a snapshot of cedar's own repository::
 
     git -C <mirror of cedar/cedar> archive HEAD resources examples tests | tar -x -C DIR
