@@ -92,17 +92,42 @@ def try_file(path: Path, steps: int, backend: str) -> dict:
     return row
 
 
+def backend_difference(path: Path, load: str, steps: int) -> float:
+    """Largest difference of any state between the numpy and numba runs of one file."""
+    unknown = "external" if load == "external" else "error"
+    runs = []
+    for backend in ("numpy", "numba"):
+        arch = load_cedar(path, unknown=unknown)
+        arch.backend = backend
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            arch.run(steps=steps)
+        runs.append({e.name: np.array(e.activation) for e in arch if e.has_state})
+    return max(
+        (float(np.max(np.abs(runs[0][k] - runs[1][k]), initial=0.0)) for k in runs[0]), default=0.0
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("directory", type=Path)
     parser.add_argument("--steps", type=int, default=200)
     parser.add_argument("--backend", default="numpy", choices=["numpy", "numba"])
+    parser.add_argument(
+        "--compare",
+        action="store_true",
+        help="also run on the numba backend; report the difference",
+    )
     args = parser.parse_args()
     files = sorted(p for p in args.directory.rglob("*.json") if is_architecture(p))
     rows = [try_file(p, args.steps, args.backend) for p in files]
+    if args.compare:
+        for r in rows:
+            if r.get("run") == "runs":
+                r["difference"] = backend_difference(r["file"], r["load"], args.steps)
     print(f"## cedar files under {args.directory} ({args.steps} steps, {args.backend})\n")
-    print("| file | load | elements | dt ms | run | load ms | run ms | note |")
-    print("|---|---|---:|---:|---|---:|---:|---|")
+    print("| file | load | elements | dt ms | run | load ms | run ms | numba diff | note |")
+    print("|---|---|---:|---:|---|---:|---:|---:|---|")
     for r in rows:
         name = r["file"].relative_to(args.directory)
         note = r.get("error", "")
@@ -110,9 +135,11 @@ def main() -> None:
             note = "placeholders: " + ", ".join(
                 sorted({t.rsplit(".", 1)[-1] for t in r["unsupported"]})
             )
+        difference = f"{r['difference']:.1e}" if "difference" in r else ""
         print(
             f"| {name} | {r['load']} | {r.get('elements', '')} | {r.get('dt', '')} | "
-            f"{r.get('run', '')} | {r.get('load ms', 0):.0f} | {r.get('run ms', 0):.0f} | {note} |"
+            f"{r.get('run', '')} | {r.get('load ms', 0):.0f} | {r.get('run ms', 0):.0f} | "
+            f"{difference} | {note} |"
         )
     loads = Counter(r["load"] for r in rows)
     runs = Counter(r.get("run", "not run") for r in rows)

@@ -60,11 +60,24 @@ def generator_table(repeats: int) -> None:
     print()
 
 
+def cpu_rate(arch, steps: int, repeats: int) -> tuple[float, float]:
+    """Median steps per wall second and per CPU second (this process only: the second is
+    what an idle machine gives when other jobs share the cores)."""
+    arch.run(steps=10)
+    wall, cpu = [], []
+    for _ in range(repeats):
+        w, c = time.perf_counter(), time.process_time()
+        arch.run(steps=steps)
+        wall.append(steps / (time.perf_counter() - w))
+        cpu.append(steps / max(time.process_time() - c, 1e-9))
+    return sorted(wall)[len(wall) // 2], sorted(cpu)[len(cpu) // 2]
+
+
 def design_table(steps: int, repeats: int) -> None:
-    from benchmarks_engine import independent_fields, timed_run
+    from benchmarks_engine import independent_fields
 
     print(f"## 100 independent 1-D fields of 100 (detection), {steps} steps, median of {repeats}\n")
-    print("| noise gain | numpy steps/s | numba steps/s |")
+    print("| noise gain | numpy steps/s (wall / CPU) | numba steps/s (wall / CPU) |")
     print("|---:|---:|---:|")
     for noise in (0.0, 0.1, 1.0):
         cells = []
@@ -74,7 +87,8 @@ def design_table(steps: int, repeats: int) -> None:
                 continue
             arch = independent_fields(100, 100, "detection", noise)
             arch.backend = backend
-            cells.append(f"{1.0 / timed_run(arch, steps, repeats):,.0f}")
+            wall, cpu = cpu_rate(arch, steps, repeats)
+            cells.append(f"{wall:,.0f} / {cpu:,.0f}")
         print(f"| {noise} | {cells[0]} | {cells[1]} |")
     print()
 

@@ -77,3 +77,16 @@ def test_compile_errors_are_located_messages_not_tracebacks(tmp_path):
         out = " ".join(result.output.split())
         assert "arch.json: field 'f': a 2-D GaussKernel cannot act on a 1-D field" in out
         assert isinstance(result.exception, SystemExit)  # no traceback
+
+
+def test_steps_lists_the_table_and_the_readme_lists_the_same():
+    from pathlib import Path
+
+    from intentio.dft.cedar.steps import markdown_list, supported_types
+
+    result = runner.invoke(app, ["dft", "steps"])
+    assert result.exit_code == 0, result.output
+    for row in supported_types():
+        assert f"`{row.short_name}`" in result.output
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    assert markdown_list() in readme  # the README's list is the table's

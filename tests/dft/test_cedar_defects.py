@@ -245,3 +245,49 @@ def test_placeholder_shape_read_back_through_processing_steps(tmp_path):
     by_name = {p["name"]: p["shape_from"] for p in arch.metadata["placeholders"]}
     assert "via 'tf'" in by_name["camera"] and "largest" in by_name["sensors"]
     arch.run(steps=3)
+
+
+def test_projection_with_a_stale_mapping_passes_nothing_as_in_cedar(tmp_path):
+    """A Projection saved without a mapping ("") that receives a 1-D input: cedar resets its
+    mapping to drop everything, which is invalid for a 1-D output, so the step passes nothing;
+    for a 0-D output the reset mapping is a full compression."""
+    steps = [
+        (
+            "cedar.processing.sources.GaussInput",
+            {
+                "name": "g",
+                "dimensionality": "1",
+                "sizes": ["10"],
+                "amplitude": "1",
+                "centers": ["4"],
+                "sigma": ["2"],
+            },
+        ),
+        (
+            "cedar.processing.Projection",
+            {"name": "stale", "dimension mapping": "", "output dimension sizes": ["10"]},
+        ),
+        (
+            "cedar.processing.Projection",
+            {
+                "name": "to node",
+                "dimension mapping": "",
+                "output dimension sizes": "",
+                "compression type": "SUM",
+            },
+        ),
+        field("f", sizes=(10,)),
+        field("n", sizes=(), **{"time scale": "1", "resting level": "0"}),
+    ]
+    connections = [
+        ("g.Gauss input", "stale.input"),
+        ("stale.output", "f.input"),
+        ("g.Gauss input", "to node.input"),
+        ("to node.output", "n.input"),
+    ]
+    arch = load_cedar(cedar_file(tmp_path, steps, connections))
+    assert [i["target"] for i in arch.metadata["inactive"]] == ["f.input"]
+    assert [c.target.name for c in arch.connections] == ["n"]
+    arch.run(steps=2)
+    g = np.exp(-0.5 * (np.arange(10) - 4.0) ** 2 / 4)
+    assert abs(float(arch["n"].activation) - g.sum()) < 1e-9

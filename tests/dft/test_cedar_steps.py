@@ -487,6 +487,10 @@ EXAMPLES = {
         [("dimensionality", "1"), ("output sizes", ["10"])],
         ["b.boost -> X.input", "X.output"],
     ),
+    "cedar.dynamics.RateMatrixToSpaceCode": (
+        [("number of bins", "1")],
+        ["g.Gauss input -> X.bin map", "X.output"],
+    ),
     "cedar.dynamics.SpaceToRateCode": ([], ["g.Gauss input -> X.input", "X.output"]),
 }
 
@@ -502,6 +506,7 @@ NODE_OUTPUTS = {
     "cedar.processing.VectorToScalars",
 }
 MATRIX_OUTPUTS = {
+    "cedar.dynamics.RateMatrixToSpaceCode",
     "cedar.processing.sources.ConstMatrix",
     "cedar.processing.sources.SpatialTemplate",
 }
@@ -621,3 +626,34 @@ def test_projection_mapping_that_cedar_refuses_is_refused(tmp_path):
     path = cedar_file(tmp_path, steps, [("g.Gauss input", "p.input"), ("p.output", "out.input")])
     with pytest.raises(CedarFormatError, match=r"step 'p'.*drop exactly 1 input dimension"):
         load_cedar(path)
+
+
+def test_rate_matrix_to_space_code_puts_each_value_in_its_bin(tmp_path):
+    steps = [
+        (
+            CONST_VECTOR,
+            {
+                "name": "map",
+                "number of vector entries": "4",
+                "entries": ["0", "0.5", "1.2", "0.26"],
+            },
+        ),
+        (
+            CONST_VECTOR,
+            {"name": "values", "number of vector entries": "4", "entries": ["1", "2", "3", "4"]},
+        ),
+        (
+            "cedar.dynamics.RateMatrixToSpaceCode",
+            {"name": "bins", "number of bins": "5", "lower limit": "0", "upper limit": "1"},
+        ),
+        out((4, 5)),
+    ]
+    connections = [
+        ("map.vector", "bins.bin map"),
+        ("values.vector", "bins.values"),
+        ("bins.output", "out.input"),
+    ]
+    arch = run(tmp_path, steps, connections)
+    expected = np.zeros((4, 5))
+    expected[0, 0], expected[1, 2], expected[3, 1] = 1, 2, 4  # 1.2 is outside [0, 1]
+    np.testing.assert_array_equal(arch["out"].activation, expected)

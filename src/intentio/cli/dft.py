@@ -54,6 +54,11 @@ def _compiled(arch, file: Path):
 
 
 def _print_unsupported(arch) -> None:
+    for i in arch.metadata.get("inactive") or []:
+        console.print(
+            f"connection '{i['source']}' -> '{i['target']}' left out: {i['reason']}",
+            highlight=False,
+        )
     unsupported = arch.metadata.get("unsupported") or []
     if not unsupported:
         return
@@ -137,3 +142,16 @@ def dft_run(
                 recording, out / "figures" / f"{file_name(name)}.png", names=[name]
             )
             console.print(f"wrote {figure}")
+
+
+@dft_app.command("steps")
+def dft_steps() -> None:
+    """The cedar step types the engine runs (any other loads as a placeholder)."""
+    from intentio.dft.cedar.steps import markdown_list
+
+    console.print(markdown_list(), highlight=False, markup=False)
+    console.print(
+        "Other steps: refused by default; with --unknown external (dft run) or "
+        "unknown='external' (load_cedar) they become ExternalInputs you feed from Python.",
+        highlight=False,
+    )

@@ -306,3 +306,50 @@ class KernelConvolution(Processing):
             return
         full = scipy.signal.fftconvolve(x, k, mode="full") if x.size else x
         out[...] = full[tuple(slice(m // 2, m // 2 + n) for m, n in zip(k.shape, x.shape))]
+
+
+class RateMatrixToSpaceCode(Processing):
+    """cedar.dynamics.RateMatrixToSpaceCode: each entry of the ``bin map`` (1-D or 2-D) selects
+    bin ``round((v - lower) / (upper - lower) * (bins - 1))`` along a new last dimension of
+    ``bins`` samples, which gets the matching entry of ``values`` (1 without values); entries
+    outside ``[lower, upper]`` select nothing."""
+
+    input_slots = ("bin map", "values")
+    required_slots = ("bin map",)
+    shape_slot = None
+    parameters = ("bins", "lower", "upper")
+
+    def __init__(self, name: str, bins: int = 10, lower: float = 0.0, upper: float = 1.0) -> None:
+        super().__init__(name)
+        self.bins, self.lower, self.upper = int(bins), float(lower), float(upper)
+        if self.bins < 1 or self.upper == self.lower:
+            raise ParameterError(
+                f"RateMatrixToSpaceCode '{name}': needs bins >= 1 and upper != lower"
+            )
+
+    def output_shape(self, shapes):
+        bin_map = shapes["bin map"][0]
+        if int(np.prod(bin_map)) == 1:
+            bin_map = (1,)
+        if len(bin_map) > 2:
+            raise ShapeMismatchError(
+                f"RateMatrixToSpaceCode '{self.name}': the bin map {bin_map} must be 1-D or 2-D"
+            )
+        if shapes["values"] and int(np.prod(shapes["values"][0])) != int(np.prod(bin_map)):
+            raise ShapeMismatchError(
+                f"RateMatrixToSpaceCode '{self.name}': values {shapes['values'][0]} and bin map "
+                f"{bin_map} differ in shape"
+            )
+        return (*bin_map, self.bins)
+
+    def input_shape_for(self, slot, output_shape):
+        return tuple(output_shape[:-1]) if output_shape else None
+
+    def compute(self, inputs, out, dt):
+        bin_map = inputs["bin map"][0].reshape(out.shape[:-1])
+        scaled = (bin_map - self.lower) / (self.upper - self.lower)
+        inside = (scaled >= 0.0) & (scaled <= 1.0)
+        index = np.floor(np.where(inside, scaled, 0.0) * (self.bins - 1) + 0.5).astype(np.intp)
+        values = inputs["values"][0].reshape(bin_map.shape) if inputs["values"] else 1.0
+        out.fill(0.0)
+        np.put_along_axis(out, index[..., None], np.where(inside, values, 0.0)[..., None], -1)

@@ -78,6 +78,11 @@ class Processing(Element):
         """The output shape for these input shapes (default: that of 'input')."""
         return shapes["input"][0]
 
+    def input_shape_for(self, slot: str, output_shape: tuple[int, ...]) -> tuple[int, ...] | None:
+        """The shape an input on ``slot`` has when the output has ``output_shape`` (None: not
+        determined by it); used to size placeholders that feed this element."""
+        return tuple(output_shape) if slot == self.shape_slot else None
+
     # -- computing -------------------------------------------------------------------------
     def prepare(self, dt: float) -> None:
         """Allocate the output (and any state) at compile time."""

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..architecture import Architecture
-from ..couplings import Coupling
+from ..couplings import Coupling, Projection
 from ..element import Element
 from ..errors import DFTError
 from .format import CedarFormatError, Graph, Step, UnsupportedStepError, _collect, _read_json
@@ -292,6 +292,34 @@ def _connect_one(arch: Architecture, ctx: Context, r: Route, source: str, read: 
             f"{list(target.input_slots)}"
         )
     try:
-        arch.connect(source, target, *r.couplings, read=read, slot=r.slot)
+        couplings, reason = _as_cedar_reinitialises(arch, arch[source].shape, r.couplings)
+    except DFTError as exc:
+        raise CedarFormatError(f"{ctx.path}: route '{source}' -> '{r.target}': {exc}") from None
+    if reason:
+        arch.metadata.setdefault("inactive", []).append(
+            {"source": source, "target": f"{r.target}.{r.slot}", "reason": reason}
+        )
+        return
+    try:
+        arch.connect(source, target, *couplings, read=read, slot=r.slot)
     except DFTError as exc:
         raise CedarFormatError(f"{ctx.path}: {exc}") from None
+
+
+def _as_cedar_reinitialises(arch: Architecture, shape: tuple[int, ...], couplings):
+    """The couplings as cedar runs them, and why it would pass nothing ('' if it does). A
+    Projection whose saved mapping does not fit its input is re-initialised by cedar to drop
+    every input dimension: valid (a full compression) for a 0-D output, otherwise the step
+    stays in its error state and its output at zero."""
+    out = []
+    for c in couplings:
+        if isinstance(c, Projection) and len(c.dimension_mapping) != len(shape):
+            if c.output_sizes:
+                return out, (
+                    f"its Projection has a {len(c.dimension_mapping)}-entry mapping for a "
+                    f"{len(shape)}-D input (cedar marks such a step invalid)"
+                )
+            c = Projection([None] * len(shape), (), c.compression)
+        out.append(c)
+        shape = tuple(c.resolve_shape(shape, arch))
+    return out, ""

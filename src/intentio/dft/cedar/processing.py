@@ -10,6 +10,7 @@ from ..operations import (
     Norm,
     Normalization,
     Product,
+    RateMatrixToSpaceCode,
     RateToSpaceCode,
     ScalarDivision,
     SpaceToRateCode,
@@ -226,4 +227,23 @@ def write_space_to_rate(e: SpaceToRateCode) -> dict:
         "lowerLimit": _s(e.lower),
         "upperLimit": _s(e.upper),
         "jump to fixed point": "true" if e.jump else "false",
+    }
+
+
+def read_rate_matrix_to_space(step: Step, path: str) -> RateMatrixToSpaceCode:
+    """cedar.dynamics.RateMatrixToSpaceCode."""
+    return RateMatrixToSpaceCode(
+        step.name,
+        int(_number(step, "number of bins", 10, path)),
+        _number(step, "lower limit", 0, path),
+        _number(step, "upper limit", 1, path),
+    )
+
+
+def write_rate_matrix_to_space(e: RateMatrixToSpaceCode) -> dict:
+    return {
+        "name": e.name,
+        "number of bins": str(e.bins),
+        "lower limit": _s(e.lower),
+        "upper limit": _s(e.upper),
     }

@@ -92,10 +92,12 @@ def _candidates(arch: Architecture, routes, all_routes, depth: int = 0) -> list[
         if target.kind != "processing":
             shape = tuple(target.shape if r.slot == "input" else ())
             expected = [(shape, "exact", f"'{r.target}.{r.slot}'")]
-        elif target.shape_slot == r.slot and depth < 8:
+        elif depth < 8:
             onward = [o for o in all_routes if o.source == r.target]
-            further = _candidates(arch, onward, all_routes, depth + 1)
-            expected = [(s, k, f"{d} via '{r.target}'") for s, k, d in further]
+            for s, k, d in _candidates(arch, onward, all_routes, depth + 1):
+                needed = target.input_shape_for(r.slot, s)
+                if needed is not None:
+                    expected.append((needed, k, f"{d} via '{r.target}'"))
         expected = expected or [(None, "exact", f"'{r.target}.{r.slot}'")]
         for shape, inner, where in expected:
             back = _back(r.couplings, shape, arch)

@@ -35,6 +35,7 @@ from ..operations import (
     Norm,
     Normalization,
     Product,
+    RateMatrixToSpaceCode,
     RateToSpaceCode,
     ScalarDivision,
     SpaceToRateCode,
@@ -155,6 +156,9 @@ TABLE: tuple[CedarStepType, ...] = (
          p.read_rate_to_space, RateToSpaceCode, p.write_rate_to_space, element=True),
     _row("cedar.dynamics.SpaceToRateCode", "processing", ["output"], ["input"],
          p.read_space_to_rate, SpaceToRateCode, p.write_space_to_rate, element=True),
+    _row("cedar.dynamics.RateMatrixToSpaceCode", "processing", ["output"], ["bin map", "values"],
+         p.read_rate_matrix_to_space, RateMatrixToSpaceCode, p.write_rate_matrix_to_space,
+         element=True),
     # elements written as the cedar step they came from
     _row("intentio.KernelConvolution", "processing", ["result"], ["matrix", "kernel"],
          p.read_kernel_convolution, KernelConvolution, p.write_kernel_convolution,
@@ -215,3 +219,16 @@ def writer_for(obj: object) -> tuple[str, Callable[..., Any], tuple[str, ...]] |
 def supported_types() -> list[CedarStepType]:
     """Every cedar row, in table order (for the README list and the round-trip test)."""
     return [row for row in TABLE if row.name.startswith("cedar.")]
+
+
+def markdown_list() -> str:
+    """The supported cedar step types as the Markdown list in the README."""
+    roles = {"dynamic": "dynamics", "source": "sources", "processing": "processing"}
+    lines = []
+    for role, title in roles.items():
+        names = []
+        for row in supported_types():
+            if row.role == role:
+                names.append(f"`{row.short_name}`")
+        lines.append(f"- {title}: {', '.join(names)}")
+    return "\n".join(lines)
