@@ -41,12 +41,58 @@ from .errors import (
 from .field import NeuralField
 from .kernels import BoxKernel, GaussKernel, Kernel
 from .memory import Preshape
+from .noise import NormalStream
+from .operations import (
+    AddConstant,
+    Clamp,
+    KernelConvolution,
+    Norm,
+    Normalization,
+    Product,
+    ScalarDivision,
+    TransferFunction,
+)
+from .processing import Processing
 from .recording import Recorder, Recording, load_recording, save_recording
-from .sigmoids import AbsSigmoid, ExpSigmoid, HeavisideSigmoid, Sigmoid
+from .reshaping import MatrixPadding, MatrixSlice, Resize, VectorComponent, VectorEntry
+from .sigmoids import (
+    AbsSigmoid,
+    ExpSigmoid,
+    HeavisideSigmoid,
+    LinearSigmoid,
+    SemiLinearSigmoid,
+    Sigmoid,
+)
 from .sources import Boost, ExternalInput, GaussInput, Source, TimedBoost
+from .space_codes import RateMatrixToSpaceCode, RateToSpaceCode, SpaceToRateCode
+from .templates import BoxInput, ConstantInput, SpatialTemplate, UniformInput
 
 __all__ = [
     "AbsSigmoid",
+    "AddConstant",
+    "BoxInput",
+    "Clamp",
+    "ConstantInput",
+    "KernelConvolution",
+    "LinearSigmoid",
+    "MatrixPadding",
+    "MatrixSlice",
+    "Norm",
+    "Normalization",
+    "NormalStream",
+    "Processing",
+    "Product",
+    "RateMatrixToSpaceCode",
+    "RateToSpaceCode",
+    "Resize",
+    "ScalarDivision",
+    "SemiLinearSigmoid",
+    "SpaceToRateCode",
+    "SpatialTemplate",
+    "TransferFunction",
+    "UniformInput",
+    "VectorComponent",
+    "VectorEntry",
     "CedarFormatError",
     "UnsupportedStepError",
     "load_cedar",

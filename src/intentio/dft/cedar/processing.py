@@ -10,13 +10,11 @@ from ..operations import (
     Norm,
     Normalization,
     Product,
-    RateMatrixToSpaceCode,
-    RateToSpaceCode,
     ScalarDivision,
-    SpaceToRateCode,
     TransferFunction,
 )
 from ..sigmoids import AbsSigmoid
+from ..space_codes import RateMatrixToSpaceCode, RateToSpaceCode, SpaceToRateCode
 from .format import CedarFormatError, Step
 from .values import (
     _border,

@@ -35,14 +35,12 @@ from ..operations import (
     Norm,
     Normalization,
     Product,
-    RateMatrixToSpaceCode,
-    RateToSpaceCode,
     ScalarDivision,
-    SpaceToRateCode,
     TransferFunction,
 )
 from ..reshaping import MatrixPadding, MatrixSlice, Resize, VectorComponent, VectorEntry
 from ..sources import Boost, GaussInput
+from ..space_codes import RateMatrixToSpaceCode, RateToSpaceCode, SpaceToRateCode
 from ..templates import BoxInput, ConstantInput, SpatialTemplate, UniformInput
 from . import couplings as c
 from . import elements as e
