@@ -491,6 +491,7 @@ EXAMPLES = {
         [("number of bins", "1")],
         ["g.Gauss input -> X.bin map", "X.output"],
     ),
+    "IterativeBoost": ([("Boost Step", "0.1")], ["b.boost -> X.ready", "X.boost"]),
     "cedar.dynamics.SpaceToRateCode": ([], ["g.Gauss input -> X.input", "X.output"]),
 }
 
@@ -500,6 +501,7 @@ def test_every_table_row_has_a_round_trip_example():
 
 
 NODE_OUTPUTS = {
+    "IterativeBoost",
     BOOST,
     "cedar.processing.Norm",
     "cedar.dynamics.SpaceToRateCode",
@@ -521,7 +523,7 @@ def test_round_trip_of_every_step_type(row, tmp_path):
     shape = () if row.name in NODE_OUTPUTS else (10, 1) if row.name in MATRIX_OUTPUTS else (10,)
     steps = [
         gauss(amplitude=0.5, centers=(3,)),
-        (BOOST, {"name": "b", "strength": "0.5"}),
+        (BOOST, {"name": "b", "strength": "1"}),
         (row.name, Pairs([("name", "X"), *params])),
         out(shape),
     ]
@@ -657,3 +659,28 @@ def test_rate_matrix_to_space_code_puts_each_value_in_its_bin(tmp_path):
     expected = np.zeros((4, 5))
     expected[0, 0], expected[1, 2], expected[3, 1] = 1, 2, 4  # 1.2 is outside [0, 1]
     np.testing.assert_array_equal(arch["out"].activation, expected)
+
+
+def test_iterative_boost_ramps_while_ready_and_holds_at_a_peak(tmp_path):
+    steps = [
+        (BOOST, {"name": "ready", "strength": "1"}),
+        (BOOST, {"name": "peak", "strength": "1", "active": "false"}),
+        ("IterativeBoost", {"name": "ib", "Boost Step": "0.1", "Boost Limit": "0.55"}),
+        out(()),
+    ]
+    connections = [
+        ("ready.boost", "ib.ready"),
+        ("peak.boost", "ib.peak stop"),
+        ("ib.boost", "out.input"),
+    ]
+    arch = run(tmp_path, steps, connections, steps_to_run=3)
+    assert math.isclose(float(arch["out"].activation), 0.3)
+    arch["peak"].active = True  # a peak stops the ramp
+    arch.run(steps=3)
+    assert math.isclose(float(arch["ib"].output), 0.3)
+    arch["peak"].active = False
+    arch.run(steps=5)
+    assert float(arch["ib"].output) == 0.55  # capped at the limit
+    arch["ready"].active = False
+    arch.run(steps=1)
+    assert float(arch["ib"].output) == 0.0

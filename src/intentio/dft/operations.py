@@ -227,3 +227,35 @@ class KernelConvolution(Processing):
             return
         full = scipy.signal.fftconvolve(x, k, mode="full") if x.size else x
         out[...] = full[tuple(slice(m // 2, m // 2 + n) for m, n in zip(k.shape, x.shape))]
+
+
+class IterativeBoost(Processing):
+    """The IterativeBoost plugin step (rouzinho/IterativeBoost): a 0-D boost that grows by
+    ``step`` each step while ``ready`` is above 0.8 and ``peak stop`` is not, up to ``limit``,
+    and drops to 0 when ``ready`` falls to 0.8 or below."""
+
+    input_slots = ("peak stop", "ready")
+    required_slots = ("ready",)
+    shape_slot = None
+    parameters = ("step", "limit")
+    ON = 0.8  # the plugin's fixed threshold on both inputs
+
+    def __init__(self, name: str, step: float = 0.005, limit: float = 1.0) -> None:
+        super().__init__(name)
+        self.step, self.limit = float(step), float(limit)
+        self._boost = 0.0
+
+    def output_shape(self, shapes):
+        return ()
+
+    def reset(self) -> None:
+        self._boost = 0.0
+
+    def compute(self, inputs, out, dt):
+        ready = float(inputs["ready"][0].reshape(-1)[0]) > self.ON
+        stop = bool(inputs["peak stop"]) and float(inputs["peak stop"][0].reshape(-1)[0]) > self.ON
+        if not ready:
+            self._boost = 0.0
+        elif not stop:
+            self._boost = min(self._boost + self.step, self.limit)
+        out[...] = self._boost

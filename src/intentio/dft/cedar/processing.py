@@ -6,6 +6,7 @@ from __future__ import annotations
 from ..operations import (
     AddConstant,
     Clamp,
+    IterativeBoost,
     KernelConvolution,
     Norm,
     Normalization,
@@ -245,3 +246,14 @@ def write_rate_matrix_to_space(e: RateMatrixToSpaceCode) -> dict:
         "lower limit": _s(e.lower),
         "upper limit": _s(e.upper),
     }
+
+
+def read_iterative_boost(step: Step, path: str) -> IterativeBoost:
+    """The IterativeBoost plugin (its class id is its C++ class name)."""
+    return IterativeBoost(
+        step.name, _number(step, "Boost Step", 0.005, path), _number(step, "Boost Limit", 1, path)
+    )
+
+
+def write_iterative_boost(e: IterativeBoost) -> dict:
+    return {"name": e.name, "Boost Step": _s(e.step), "Boost Limit": _s(e.limit)}

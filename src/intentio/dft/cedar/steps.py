@@ -31,6 +31,7 @@ from ..memory import Preshape
 from ..operations import (
     AddConstant,
     Clamp,
+    IterativeBoost,
     KernelConvolution,
     Norm,
     Normalization,
@@ -157,6 +158,9 @@ TABLE: tuple[CedarStepType, ...] = (
     _row("cedar.dynamics.RateMatrixToSpaceCode", "processing", ["output"], ["bin map", "values"],
          p.read_rate_matrix_to_space, RateMatrixToSpaceCode, p.write_rate_matrix_to_space,
          element=True),
+    # plugins (their class id is the C++ class name)
+    _row("IterativeBoost", "processing", ["boost"], ["peak stop", "ready"],
+         p.read_iterative_boost, IterativeBoost, p.write_iterative_boost, element=True),
     # elements written as the cedar step they came from
     _row("intentio.KernelConvolution", "processing", ["result"], ["matrix", "kernel"],
          p.read_kernel_convolution, KernelConvolution, p.write_kernel_convolution,
@@ -215,8 +219,9 @@ def writer_for(obj: object) -> tuple[str, Callable[..., Any], tuple[str, ...]] |
 
 
 def supported_types() -> list[CedarStepType]:
-    """Every cedar row, in table order (for the README list and the round-trip test)."""
-    return [row for row in TABLE if row.name.startswith("cedar.")]
+    """Every row for a cedar type, in table order (for the README list and the round-trip
+    test); rows of engine elements written as another step are left out."""
+    return [row for row in TABLE if row.written_as is None]
 
 
 def markdown_list() -> str:
