@@ -684,3 +684,24 @@ def test_iterative_boost_ramps_while_ready_and_holds_at_a_peak(tmp_path):
     arch["ready"].active = False
     arch.run(steps=1)
     assert float(arch["ib"].output) == 0.0
+
+
+def test_reset_replays_noise_and_processing_state(tmp_path):
+    steps = [
+        gauss(sizes=(21,), amplitude=0.5, centers=(14,), sigma=(2.0,)),
+        field("noisy", sizes=(21,), **{"input noise gain": "0.5"}),
+        ("cedar.dynamics.SpaceToRateCode", {"name": "rate", "upperLimit": "20", "tau": "50"}),
+        out(()),
+    ]
+    connections = [
+        ("g.Gauss input", "noisy.input"),
+        ("noisy.sigmoided activation", "rate.input"),
+        ("rate.output", "out.input"),
+    ]
+    arch = load_cedar(cedar_file(tmp_path, steps, connections), seed=3)
+    arch.run(steps=40)
+    first = (arch["noisy"].activation.copy(), float(arch["out"].activation))
+    arch.reset()
+    arch.run(steps=40)
+    np.testing.assert_array_equal(arch["noisy"].activation, first[0])
+    assert float(arch["out"].activation) == first[1]
