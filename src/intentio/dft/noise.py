@@ -87,12 +87,17 @@ def _uniform(bits: np.ndarray) -> np.ndarray:
 
 
 def _fast(bits: np.ndarray):
+    """The fast path of every sample: value, layer, sign and whether it is accepted."""
     layer = (bits & np.uint64(0xFF)).astype(np.intp)
-    negative = ((bits >> np.uint64(8)) & np.uint64(1)).astype(bool)
     position = (bits >> np.uint64(9)) & np.uint64(0xFFFFFFFFFFFFF)
-    x = position.astype(np.float64) * W_TABLE[layer]
-    np.negative(x, out=x, where=negative)
-    return x, layer, negative, position < K_TABLE[layer]
+    x = position.astype(np.float64)
+    x *= np.take(W_TABLE, layer)
+    negative = (bits >> np.uint64(8)) & np.uint64(1)
+    sign = negative.astype(np.float64)
+    sign *= -2.0
+    sign += 1.0
+    x *= sign
+    return x, layer, negative.astype(bool), position < np.take(K_TABLE, layer)
 
 
 def fill_numpy(key: np.uint64, start: int, out: np.ndarray) -> None:
