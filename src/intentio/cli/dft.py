@@ -65,7 +65,7 @@ def _print_unsupported(arch) -> None:
     shapes = {p["name"]: p for p in arch.metadata["placeholders"]}
     console.print(f"{len(unsupported)} unsupported step(s), loaded as placeholders:")
     for u in unsupported:
-        console.print(f"  - '{u['name']}' ({u['type']}) in {u['location']}")
+        console.print(f"  - unsupported step '{u['name']}' ({u['type']}) in {u['location']}")
         for p in (p for p in shapes.values() if p["step"] == u["name"]):
             console.print(
                 f"      output '{p['slot']}': ExternalInput '{p['name']}' of shape "
