@@ -341,7 +341,7 @@ class Architecture:
                 element.sigmoid.apply(element._activation, out=element._output)
             if element.kind == "processing":
                 element.reset()
-        self.noise.reset()
+        self.noise = NormalStream(self.seed)  # the seed may have changed since
         self.step_count = self._step_base = 0
         self._time_base = 0.0
         for recorder in self._recorders:
