@@ -291,3 +291,17 @@ def test_projection_with_a_stale_mapping_passes_nothing_as_in_cedar(tmp_path):
     arch.run(steps=2)
     g = np.exp(-0.5 * (np.arange(10) - 4.0) ** 2 / 4)
     assert abs(float(arch["n"].activation) - g.sum()) < 1e-9
+
+
+def test_architecture_wide_loop_mode_of_cedar_6(tmp_path):
+    """cedar 6.1 keeps the loop mode next to the steps; in fake deltaT its simulation Euler
+    step is the integration step, whatever the trigger says."""
+    params = {"step size": "0.02 s", "fake Euler step size": "0.005 s", "loop mode": "Fixed"}
+    top = {
+        "loop mode": "fake deltaT",
+        "simulation euler step": "0.002 s",
+        "triggers": trigger(**params),
+    }
+    assert load_cedar(cedar_file(tmp_path, [field("f")], **top)).dt == 2.0
+    top["loop mode"] = "real deltaT"
+    assert load_cedar(cedar_file(tmp_path, [field("f")], **top)).dt == 20.0

@@ -176,14 +176,23 @@ def _collect(graph: Graph, obj: Obj, prefix: str, location: str) -> None:
 
 
 def _trigger_step(trigger: Obj, group: Obj, where: str) -> tuple[float, str]:
-    """The Euler step a LoopedTrigger sends, in ms, and how it was found. In the fake-deltaT
-    loop mode cedar integrates with the fake Euler step (or the group's simulation step), not
-    with the trigger's period."""
-    mode = str(trigger.get("loop mode", "Fixed"))
+    """The Euler step a LoopedTrigger sends, in ms, and how it was found. cedar 6.1 files set
+    the loop mode for the whole architecture ("loop mode" and "simulation euler step" next to
+    the steps); older ones per trigger. In the fake-deltaT mode cedar integrates with that
+    fake Euler step, not with the trigger's period; otherwise with the period ("default CPU
+    step" when the trigger uses it)."""
+    global_mode = group.get("loop mode")
+    mode = str(global_mode if global_mode is not None else trigger.get("loop mode", "Fixed"))
     if mode in FAKE_DT_MODES:
-        for key, owner in (("fake Euler step size", trigger), ("simulation euler step", group)):
+        keys = [("fake Euler step size", trigger), ("simulation euler step", group)]
+        if global_mode is not None:
+            keys.reverse()
+        for key, owner in keys:
             if key in owner:
                 return _parse_time(owner.get(key), f"{where} '{key}'"), f" ({mode}: {key})"
+    if str(trigger.get("use default CPU step", "false")) == "true" and "default CPU step" in group:
+        step = _parse_time(group.get("default CPU step"), f"{where} 'default CPU step'")
+        return step, " (default CPU step)"
     if "step size" not in trigger and "LoopTime" in trigger:  # cedar's oldest trigger format
         return _parse_time(trigger.get("LoopTime"), f"{where} 'LoopTime'"), ""
     return _parse_time(trigger.get("step size", "1 ms"), f"{where} 'step size'"), ""
