@@ -9,6 +9,7 @@ import typer
 from .apps import console, dft_app
 from .common import (
     count_peaks,
+    fail,
     file_name,
     finite,
     load_cedar_file,
@@ -53,24 +54,48 @@ def dft_demo(
     console.print(f"wrote {path}")
 
 
+def _compiled(arch, file: Path):
+    """Compile now so that wiring and parameter errors print as located messages."""
+    from intentio.dft import DFTError
+
+    try:
+        arch.compile()
+    except DFTError as exc:
+        fail(f"{file}: {exc}")
+    return arch
+
+
+def _print_unsupported(arch) -> None:
+    for i in arch.metadata.get("inactive") or []:
+        console.print(
+            f"connection '{i['source']}' -> '{i['target']}' left out: {i['reason']}",
+            highlight=False,
+        )
+    unsupported = arch.metadata.get("unsupported") or []
+    if not unsupported:
+        return
+    shapes = {p["name"]: p for p in arch.metadata["placeholders"]}
+    console.print(f"{len(unsupported)} unsupported step(s), loaded as placeholders:")
+    for u in unsupported:
+        console.print(f"  - unsupported step '{u['name']}' ({u['type']}) in {u['location']}")
+        for p in (p for p in shapes.values() if p["step"] == u["name"]):
+            console.print(
+                f"      output '{p['slot']}': ExternalInput '{p['name']}' of shape "
+                f"{tuple(p['shape'])} (shape from {p['shape_from']}); fed zeros unless set"
+            )
+        if u["consumes"]:
+            console.print(f"      ignored sink: its inputs go nowhere ({u['type']})")
+        if not u["feeds"] and not u["consumes"]:
+            console.print("      connected to nothing")
+
+
 @dft_app.command("info")
 def dft_info(file: Path = typer.Argument(..., help="A cedar architecture (.json).")) -> None:
     """Elements, shapes, connections, dt and unsupported steps of a cedar file."""
-    from intentio.dft import UnsupportedStepError
-
-    try:
-        arch = load_cedar_file(file, unknown="external")
-    except UnsupportedStepError:  # pragma: no cover - unknown="external" does not raise it
-        raise
+    arch = _compiled(load_cedar_file(file, unknown="external"), file)
     console.print(arch.summary())
     console.print(f"dt = {arch.dt} ms ({arch.metadata['dt_from']})")
-    for p in arch.metadata["placeholders"]:
-        console.print(
-            f"unsupported step '{p['name']}' ({p['type']}): replaced by an "
-            f"ExternalInput of shape {tuple(p['shape'])}"
-        )
-    for name in arch.metadata["sinks"]:
-        console.print(f"unsupported step '{name}': consumes outputs; ignored")
+    _print_unsupported(arch)
 
 
 @dft_app.command("run")
@@ -85,14 +110,22 @@ def dft_run(
         0.0, callback=finite(0.0), help="Recording interval in ms (default: ~200 frames)."
     ),
     force: bool = typer.Option(False, "--force", help="Replace a previous run in OUT."),
+    unknown: str = typer.Option(
+        "error",
+        help="Unsupported steps: 'error' refuses the file, 'external' runs them as placeholders "
+        "fed zeros (listed as by 'dft info').",
+    ),
 ) -> None:
     """Run a cedar file; save the HDF5 recording (and plots) to OUT."""
     from rich.progress import Progress
 
-    from intentio.dft import Recorder
+    from intentio.dft import DFTError, Recorder
 
+    if unknown not in ("error", "external"):
+        fail(f"--unknown must be 'error' or 'external', got {unknown!r}")
     output_directory(out, force, "recording.h5")
-    arch = load_cedar_file(file, unknown="error", seed=seed)
+    arch = _compiled(load_cedar_file(file, unknown=unknown, seed=seed), file)
+    _print_unsupported(arch)
     names = names_list(record) or [e.name for e in arch if e.has_state]
     every = interval or max(arch.dt, round(steps / 200) * arch.dt)
     recorder = Recorder(arch, names, interval=every)
@@ -102,7 +135,10 @@ def dft_run(
         done = 0
         while done < steps:
             n = min(chunk, steps - done)
-            arch.run(steps=n)
+            try:
+                arch.run(steps=n)
+            except DFTError as exc:
+                fail(f"{file}: at t = {arch.time:g} ms: {exc}")
             done += n
             progress.update(task, completed=done, description=f"t = {arch.time:.0f} ms")
     out.mkdir(parents=True, exist_ok=True)
@@ -117,3 +153,16 @@ def dft_run(
                 recording, out / "figures" / f"{file_name(name)}.png", names=[name]
             )
             console.print(f"wrote {figure}")
+
+
+@dft_app.command("steps")
+def dft_steps() -> None:
+    """The cedar step types the engine runs (any other loads as a placeholder)."""
+    from intentio.dft.cedar.steps import markdown_list
+
+    console.print(markdown_list(), highlight=False, markup=False)
+    console.print(
+        "Other steps: refused by default; with --unknown external (dft run) or "
+        "unknown='external' (load_cedar) they become ExternalInputs you feed from Python.",
+        highlight=False,
+    )

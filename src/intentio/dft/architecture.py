@@ -31,6 +31,7 @@ from .guards import (
     warn_unstable,
     whole_steps,
 )
+from .noise import NormalStream
 from .parameters import Parametrised, modification_stamp
 
 if TYPE_CHECKING:
@@ -69,9 +70,10 @@ class Architecture:
     """A DFT architecture: add elements, connect them, ``run()``.
 
     Time is in milliseconds; ``dt`` is the Euler step. All elements are updated synchronously
-    from the state of the previous step. One seeded random generator drives all noise, so the
-    same ``seed`` gives the same run, bit for bit. Parameters of any element or coupling may be
-    changed between ``run()`` calls; the architecture recompiles and keeps its state.
+    from the state of the previous step. One seeded normal stream (:mod:`intentio.dft.noise`)
+    drives all noise, so the same ``seed`` gives the same run, bit for bit, on both backends.
+    Parameters of any element or coupling may be changed between ``run()`` calls; the
+    architecture recompiles and keeps its state.
     """
 
     def __init__(
@@ -99,7 +101,7 @@ class Architecture:
         self._structure_changed = True
         self._compiled_stamp = -1
         self._compiled_fingerprint: tuple[int, ...] = ()
-        self.rng = np.random.Generator(np.random.SFC64(seed))
+        self.noise = NormalStream(seed)
         self._time_base = 0.0
         self._step_base = 0
         self.step_count = 0
@@ -178,8 +180,11 @@ class Architecture:
             except ShapeMismatchError as exc:
                 raise ShapeMismatchError(f"connection {connection.describe()}: {exc}") from None
             trail.append(f"{type(c).__name__} {shape}")
+        if connection.target.kind == "processing":
+            return  # it takes the shape of its inputs; checked when it is compiled
         target_shape = connection.target.shape if connection.slot == "input" else ()
-        if shape != target_shape and shape != ():
+        single = int(np.prod(shape)) == 1 and target_shape == ()  # cedar's 1x1 is 0-D
+        if shape != target_shape and shape != () and not single:
             raise ShapeMismatchError(
                 f"connection {connection.describe()}: the input arrives with shape {shape} "
                 f"({' -> '.join(trail)}) but '{connection.target.name}' has shape "
@@ -289,6 +294,9 @@ class Architecture:
             element.validate()
         for connection in self._connections:
             self._check_shapes(connection)
+        for element in self._elements.values():
+            if element.kind == "processing":
+                element.shape  # noqa: B018 - raises if its inputs do not fit
         self._warn_unconnected()
         warn_unstable(self)
         check_architecture(self, self.memory_limit)
@@ -352,7 +360,9 @@ class Architecture:
                 element._activation[...] = element.initial_activation()
             if hasattr(element, "_output") and element.kind == "field":
                 element.sigmoid.apply(element._activation, out=element._output)
-        self.rng = np.random.Generator(np.random.SFC64(self.seed))
+            if element.kind == "processing":
+                element.reset()
+        self.noise = NormalStream(self.seed)  # the seed may have changed since
         self.step_count = self._step_base = self._checked_step = 0
         self._time_base = 0.0
         for recorder in self._recorders:

@@ -27,6 +27,13 @@ DROPPED = 4294967295  # cedar's sentinel for a dimension that a projection compr
 COMPRESSIONS = {"sum": np.sum, "max": np.max, "mean": np.mean, "min": np.min}
 
 
+def to_scalar_target(shape: tuple[int, ...], target_shape: tuple[int, ...]) -> Apply | None:
+    """A single-sample result (cedar's 1x1) going into a 0-D target is taken as a scalar."""
+    if target_shape == () and shape != () and int(np.prod(shape)) == 1:
+        return lambda x: x.reshape(())
+    return None
+
+
 class Coupling(Parametrised):
     """Base class of couplings."""
 
@@ -79,7 +86,8 @@ class Projection(Coupling):
 
     ``dimension_mapping[i]`` is the output dimension that input dimension ``i`` goes to, or
     ``None`` (cedar: 4294967295) to compress it with ``compression`` ('sum', 'max', 'mean',
-    'min'). Output dimensions that no input maps to are filled by repetition (expansion).
+    'min'). Output dimensions that no input maps to are filled by repetition (expansion) to
+    their ``output_sizes``; a mapped output dimension has the size of its input dimension.
     """
 
     parameters = ("dimension_mapping", "output_sizes", "compression")
@@ -113,13 +121,13 @@ class Projection(Coupling):
                 f"Projection: dimension_mapping has {len(self.dimension_mapping)} entries but the "
                 f"input is {len(input_shape)}-D {input_shape}; give one entry per input dimension"
             )
+        # as cedar: a mapped output dimension takes the size of its input dimension;
+        # output_sizes only sizes the dimensions that are expanded
+        sizes = list(self.output_sizes)
         for i, m in enumerate(self.dimension_mapping):
-            if m is not None and input_shape[i] != self.output_sizes[m]:
-                raise ShapeMismatchError(
-                    f"Projection: input dimension {i} has {input_shape[i]} samples but output "
-                    f"dimension {m} has {self.output_sizes[m]}; use matching sizes"
-                )
-        return self.output_sizes
+            if m is not None:
+                sizes[m] = input_shape[i]
+        return tuple(sizes)
 
     def build(self, input_shape, architecture, dtype):
         self.output_shape(input_shape)
@@ -130,7 +138,7 @@ class Projection(Coupling):
         reduce = COMPRESSIONS[self.compression]
         reduced_shape = tuple(n for i, n in enumerate(input_shape) if i not in dropped)
         buffer = np.empty(reduced_shape, dtype=dtype)
-        out_shape = self.output_sizes
+        out_shape = self.output_shape(input_shape)
         identity_order = order == tuple(range(len(order)))
 
         def apply(x):
@@ -294,7 +302,8 @@ class FieldConvolution(_ReadsElement):
 
 
 class ComponentMultiply(_ReadsElement):
-    """Multiply element-wise by another element's output (same shape, or a 0-D element)."""
+    """Multiply element-wise by another element's output. As in cedar, a 0-D (or single-sample)
+    operand is a scalar factor whichever side it is on: a node times a field is field-shaped."""
 
     parameters = ("other",)
     element_parameter = "other"
@@ -305,42 +314,66 @@ class ComponentMultiply(_ReadsElement):
     def output_shape(self, input_shape):
         return input_shape
 
+    def resolve_shape(self, input_shape, architecture):
+        other = self._resolve(architecture).shape
+        if _is_scalar(other) or other == input_shape:
+            return input_shape
+        if _is_scalar(input_shape):
+            return other
+        raise ShapeMismatchError(
+            f"ComponentMultiply: element '{self.other}' has shape {other} but the input has "
+            f"shape {input_shape}; multiply arrays of equal shape or by a node"
+        )
+
     def build(self, input_shape, architecture, dtype):
         other = self._resolve(architecture)
-        if other.shape not in ((), input_shape):
-            raise ShapeMismatchError(
-                f"ComponentMultiply: element '{self.other}' has shape {other.shape} but the input "
-                f"has shape {input_shape}; multiply arrays of equal shape or by a node"
-            )
-        buffer = np.empty(input_shape, dtype=dtype)
+        shape = self.resolve_shape(input_shape, architecture)
+        buffer = np.empty(shape, dtype=dtype)
+        flat_other = _is_scalar(other.shape) and other.shape != ()
+        flat_input = _is_scalar(input_shape) and input_shape != () and shape != input_shape
 
         def apply(x):
-            return np.multiply(x, other.output, out=buffer)
+            y = other.output.reshape(()) if flat_other else other.output
+            return np.multiply(x.reshape(()) if flat_input else x, y, out=buffer)
 
         return apply
 
 
+def _is_scalar(shape: tuple[int, ...]) -> bool:
+    """0-D, or a single sample (cedar's 1x1 matrices)."""
+    return int(np.prod(shape)) == 1
+
+
 class Flip(Coupling):
-    """Reverse the order of samples along ``dims`` (indices, or one bool per dimension)."""
+    """Reverse the order of samples along ``dims`` (indices, or one bool per dimension).
+
+    Given as flags (cedar's "flipped dimensions"), a flag for a dimension the input lacks is
+    ignored, as cedar does; given as indices, every index must exist.
+    """
 
     parameters = ("dims",)
 
     def __init__(self, dims: Sequence[int] | Sequence[bool] = (0,)) -> None:
         dims = tuple(dims)
-        if dims and all(isinstance(d, (bool, np.bool_)) for d in dims):
+        self.as_flags = bool(dims) and all(isinstance(d, (bool, np.bool_)) for d in dims)
+        if self.as_flags:
             dims = tuple(i for i, d in enumerate(dims) if d)
         self.dims = tuple(int(d) for d in dims)
 
+    def dims_for(self, ndim: int) -> tuple[int, ...]:
+        """The dimensions flipped in an ``ndim``-D input."""
+        if self.as_flags:
+            return tuple(d for d in self.dims if d < ndim)
+        if any(d < 0 or d >= ndim for d in self.dims):
+            raise ShapeMismatchError(f"Flip: dims {self.dims} do not exist in a {ndim}-D input")
+        return self.dims
+
     def output_shape(self, input_shape):
-        if any(d < 0 or d >= len(input_shape) for d in self.dims):
-            raise ShapeMismatchError(
-                f"Flip: dims {self.dims} do not exist in a {len(input_shape)}-D input {input_shape}"
-            )
+        self.dims_for(len(input_shape))
         return input_shape
 
     def build(self, input_shape, architecture, dtype):
-        self.output_shape(input_shape)
-        dims = self.dims
+        dims = self.dims_for(len(input_shape))
 
         def apply(x):
             return np.flip(x, axis=dims)

@@ -3,8 +3,8 @@
 One function, compiled once per machine and cached, executes a *program*: rows of integer
 operands (``ops``) and float operands (``fops``) acting on one flat float64 memory ``M`` that
 holds every state, output, input sum and temporary of the architecture. Index maps
-(projections, flips) live in ``idx``, matrices and kernels in ``mats``. Noise rows are drawn by
-numpy beforehand, so both backends consume the same random numbers.
+(projections, flips) live in ``idx``, matrices and kernels in ``mats``. Noise rows are drawn
+beforehand from the architecture's normal stream, so both backends consume the same numbers.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ REDUCE_ALL = 17
 MATMUL_ADD = 18
 SEPARABLE2D = 19
 REDUCE_AXIS = 20
-ABS_SIGMOID, EXP_SIGMOID, HEAVISIDE = 0, 1, 2
+ABS_SIGMOID, EXP_SIGMOID, HEAVISIDE, SEMILINEAR, LINEAR = 0, 1, 2, 3, 4
 SUM, MAX, MIN, MEAN = 0, 1, 2, 3
 WIDTH = 10  # integer operands per op (opcode included)
 
@@ -219,6 +219,12 @@ def run_program(M, ops, fops, idx, mats, noise, steps, time_base, first_step, dt
                 elif kind == EXP_SIGMOID:
                     for i in range(n):
                         d[i] = 1.0 / (1.0 + math.exp(-((s[i] - threshold) * beta)))
+                elif kind == SEMILINEAR:
+                    for i in range(n):
+                        d[i] = threshold if s[i] < threshold else threshold + beta * s[i]
+                elif kind == LINEAR:
+                    for i in range(n):
+                        d[i] = beta * s[i] + threshold
                 else:
                     for i in range(n):
                         d[i] = 1.0 if s[i] > threshold else 0.0

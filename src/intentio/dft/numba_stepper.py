@@ -5,7 +5,7 @@ fields and every gain, projection, flip, weight matrix and multiplication run in
 :func:`~intentio.dft.numba_kernels.run_program`, many steps per call. Lateral interactions of
 2-D/3-D (and FFT-sized 1-D) fields and the convolution couplings stay numpy code (BLAS and FFT
 beat hand loops there); when an architecture has any, the interpreter runs one step per call
-after them. Noise rows are drawn by the architecture's numpy generator in the same layout as the
+after them. Noise rows come from the architecture's normal stream in the same layout as the
 reference stepper, so both backends agree to rounding error.
 """
 
@@ -20,24 +20,31 @@ import numpy as np
 from .convolution import ConvolutionOperator
 from .couplings import (
     ComponentMultiply,
-    Convolution,
-    FieldConvolution,
     Flip,
     Projection,
     StaticGain,
     WeightMatrix,
+    to_scalar_target,
 )
 from .field import NeuralField
 from .memory import Preshape
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
-from .sigmoids import AbsSigmoid, ExpSigmoid
+from .processing import Processing, ProcessingPlan, processing_order
+from .sigmoids import (
+    AbsSigmoid,
+    ExpSigmoid,
+    HeavisideSigmoid,
+    LinearSigmoid,
+    SemiLinearSigmoid,
+)
 from .sources import TimedBoost
 from .stepper import _group_key, _is_constant
 
 if TYPE_CHECKING:
     from .architecture import Architecture
 
-NUMPY_ONLY = (Convolution, FieldConvolution)
+# couplings the interpreter runs; any other (convolutions, resizing, slicing...) is numpy code
+INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
 BLOCK = 64  # steps whose noise is drawn at once
 
 
@@ -66,8 +73,12 @@ class NumbaStepper:
                 by_key[_group_key(e)].append(e)
         self.groups = list(by_key.values())
         connections = architecture.connections
+        self.processing_steps = processing_order(architecture)
         numpy_chains = [
-            c for c in connections if any(isinstance(k, NUMPY_ONLY) for k in c.couplings)
+            c
+            for c in connections
+            if not isinstance(c.target, Processing)
+            and any(not isinstance(k, INTERPRETED) for k in c.couplings)
         ]
         needs_ext = {c.target.name for c in numpy_chains}
         self._lay_out(elements, needs_ext)
@@ -159,6 +170,9 @@ class NumbaStepper:
             s.prepare(architecture.time)
             value = np.asarray(s.output, dtype=float)
             self.f[s.name] = (p.alloc(value.size, value.ravel()), value.size)
+        for step in self.processing_steps:
+            size = int(np.prod(step.shape))
+            self.f[step.name] = (p.alloc(size, np.asarray(step.output).ravel()), size)
         self.program_constants(connections)
         self._lateral_ops, self._noise_of = lateral_ops, noise_of
 
@@ -229,7 +243,7 @@ class NumbaStepper:
         self.numpy_plans = []
         chains = []
         for c in connections:
-            if _is_constant(c) and c.slot == "input":
+            if (_is_constant(c) and c.slot == "input") or isinstance(c.target, Processing):
                 continue
             if c in numpy_chains:
                 self.numpy_plans.append(c)
@@ -304,6 +318,9 @@ class NumbaStepper:
             for coupling in c.couplings:
                 chain.append(coupling.build(shape, architecture, np.float64))
                 shape = tuple(coupling.resolve_shape(shape, architecture))
+            squeeze = to_scalar_target(shape, c.target.shape if c.slot == "input" else ())
+            if squeeze is not None:
+                chain.append(squeeze)
             source = c.source.activation if c.read == "activation" else c.source.output
             target = self.view(self.ext, c.target.name, c.target.shape)
             self.numpy_closures.append((source, tuple(chain), target))
@@ -316,7 +333,11 @@ class NumbaStepper:
             )
             for op, fo, eo, n, s in self.numpy_laterals
         ]
-        self.per_step = bool(self.numpy_laterals or self.numpy_closures)
+        self.processing = [
+            ProcessingPlan(step, architecture, np.float64, architecture.dt)
+            for step in self.processing_steps
+        ]
+        self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
         # noise rows for a block of steps, drawn at once (kept within ~L2 size)
         rows = max(1, min(BLOCK, 32768 // max(1, self.noise_size)))
         self.noise_buffer = np.empty((rows, max(1, self.noise_size)))
@@ -332,6 +353,8 @@ class NumbaStepper:
                 for coupling in c.couplings:
                     x = coupling.build(shape, arch, np.float64)(x)
                     shape = tuple(coupling.resolve_shape(shape, arch))
+                if to_scalar_target(shape, c.target.shape) is not None:
+                    x = np.reshape(x, ())
                 self._constants[c.target.name].append(np.array(x, dtype=float))
 
     def _constant_value(self, name: str) -> np.ndarray:
@@ -365,8 +388,14 @@ class NumbaStepper:
             kind = k.ABS_SIGMOID
         elif isinstance(s, ExpSigmoid):
             kind = k.EXP_SIGMOID
-        else:
+        elif isinstance(s, SemiLinearSigmoid):
+            kind = k.SEMILINEAR
+        elif isinstance(s, LinearSigmoid):
+            kind = k.LINEAR
+        elif isinstance(s, HeavisideSigmoid):
             kind = k.HEAVISIDE
+        else:  # pragma: no cover - every sigmoid of the engine has an op
+            raise TypeError(f"no interpreter op for {type(s).__name__}")
         inverse_beta = 1.0 / s.beta if s.beta else math.inf
         self.p.op(k.SIGMOID, f_off, u_off, size, kind, floats=(s.beta, s.threshold, inverse_beta))
 
@@ -388,13 +417,16 @@ class NumbaStepper:
             if isinstance(coupling, StaticGain):
                 p.op(k.SCALE, out, offset, n_out, floats=(coupling.gain,))
             elif isinstance(coupling, Flip):
-                order = np.flip(np.arange(size).reshape(shape), axis=coupling.dims)
+                order = np.flip(np.arange(size).reshape(shape), axis=coupling.dims_for(len(shape)))
                 p.op(k.GATHER, out, offset, n_out, p.index(order))
             elif isinstance(coupling, WeightMatrix):
                 p.op(k.MATVEC, out, offset, n_out, size, p.matrix(coupling.matrix))
             elif isinstance(coupling, ComponentMultiply):
                 other_off, other_size = self.f[coupling.other]
-                p.op(k.MULTIPLY, out, offset, n_out, other_off, int(other_size == 1))
+                if size == 1 and n_out > 1:  # a scalar times an array: the array leads
+                    p.op(k.MULTIPLY, out, other_off, n_out, offset, 1)
+                else:
+                    p.op(k.MULTIPLY, out, offset, n_out, other_off, int(other_size == 1))
             elif (
                 isinstance(coupling, Projection)
                 and size == 1
@@ -410,7 +442,7 @@ class NumbaStepper:
                 p.op(k.REDUCE_ALL, out, offset, size, mode[coupling.compression])
             elif isinstance(coupling, Projection):
                 out = self._projection(coupling, offset, shape, out_shape, out)
-            else:  # pragma: no cover - guarded by NUMPY_ONLY
+            else:  # pragma: no cover - guarded by INTERPRETED
                 raise TypeError(type(coupling).__name__)
             offset, size, shape = out, n_out, out_shape
         if c.slot == "peak detector":
@@ -484,7 +516,7 @@ class NumbaStepper:
                 object.__setattr__(e, "_output", self.view(self.f, e.name, e.sizes))
             elif isinstance(e, Preshape):
                 object.__setattr__(e, "_activation", self.view(self.u, e.name, e.sizes))
-            elif e.kind == "source":
+            elif e.kind in ("source", "processing"):
                 object.__setattr__(e, "_output", self.view(self.f, e.name, e.shape))
 
     # -- running ---------------------------------------------------------------------------
@@ -501,7 +533,7 @@ class NumbaStepper:
                 block = min(block, r.every - arch.step_count % r.every)
             noise = self.noise_buffer[:block]
             if self.noise_size:
-                arch.rng.standard_normal(out=noise)
+                arch.noise.fill(noise)
             if self.per_step:
                 for i in range(block):
                     self._numpy_phase()
@@ -531,6 +563,8 @@ class NumbaStepper:
         arch.step_count += steps
 
     def _numpy_phase(self) -> None:
+        for plan in self.processing:
+            plan.run()
         for view in self.ext_views:
             view.fill(0.0)
         for operator, outputs, ext in self.lateral_views:

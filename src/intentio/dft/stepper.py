@@ -20,9 +20,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .convolution import ConvolutionOperator
-from .couplings import StaticGain, WeightMatrix
+from .couplings import StaticGain, WeightMatrix, to_scalar_target
 from .field import NeuralField
 from .memory import Preshape
+from .processing import Processing, ProcessingPlan, processing_order
 from .sigmoids import AbsSigmoid
 from .sources import ExternalInput
 
@@ -300,9 +301,14 @@ class NumpyStepper:
         for s in sources:
             s.prepare(architecture.time)
         self.timed_sources = [s for s in sources if s.time_dependent]
+        self.processing = [
+            ProcessingPlan(step, architecture, dtype, dt) for step in processing_order(architecture)
+        ]
         self.plans = []
         group_of = {f.name: g for g in self.groups for f in g.fields}
         for c in architecture.connections:
+            if isinstance(c.target, Processing):
+                continue  # gathered by its processing plan
             matrix = _self_connection_matrix(c) if c.read == "output" else None
             if matrix is not None and group_of[c.target.name].absorb_self_connection(matrix):
                 continue
@@ -311,6 +317,9 @@ class NumpyStepper:
             for coupling in c.couplings:
                 chain.append(coupling.build(shape, architecture, dtype))
                 shape = tuple(coupling.resolve_shape(shape, architecture))
+            squeeze = to_scalar_target(shape, c.target.shape if c.slot == "input" else ())
+            if squeeze is not None:
+                chain.append(squeeze)
             source_array = c.source.activation if c.read == "activation" else c.source.output
             target_key = c.target.name if c.slot == "input" else (c.target.name, c.slot)
             if _is_constant(c) and c.slot == "input":
@@ -330,17 +339,20 @@ class NumpyStepper:
     def run(self, steps: int) -> None:
         """Advance the architecture by ``steps`` Euler steps."""
         arch = self.architecture
-        rng = arch.rng
+        noise_source = arch.noise
         recorders = arch._recorders
         for recorder in recorders:
             recorder.begin()
         groups, traces, plans, noise = self.groups, self.traces, self.plans, self.noise
         trace_inputs, timed, gates = self.trace_inputs, self.timed_sources, self.gates
+        processing = self.processing
         for _ in range(steps):
             if timed:
                 now = arch.time
                 for source in timed:
                     source.refresh(now)
+            for plan in processing:
+                plan.run()
             for group in groups:
                 group.begin()
             for buffer, constant in trace_inputs:
@@ -353,7 +365,7 @@ class NumpyStepper:
                     x = apply(x)
                 np.add(target, x, out=target)
             if noise.size:
-                rng.standard_normal(out=noise)
+                noise_source.fill(noise)
             for group in groups:
                 group.update()
             for trace in traces:
