@@ -55,7 +55,7 @@ def assert_user_error(result, status: int, *words: str) -> str:
         (
             "dft info",
             "cedar_nan_resting_level.json",
-            ["resting_level.json: NeuralField 'f'", "nan"],
+            ["resting_level.json: step 'f'", "NeuralField 'f'", "resting_level", "nan"],
         ),
         ("dft info", "cedar_string_amplitude.json", ["step 'f'", "wrong type", "'strong'"]),
         ("dft info", "cedar_kernel_is_a_string.json", ["step 'f'", "wrong type"]),

@@ -142,6 +142,8 @@ def _walk(
                     raise CedarFormatError(
                         f"{ctx.path}: step '{dst}' ({step.type}): {exc}"
                     ) from None
+                except (TypeError, ValueError, AttributeError, KeyError) as exc:
+                    raise wrong_type(ctx.path, step, exc) from None
             if added is None:
                 continue  # another input of this step carries the path
             yield from _walk(ctx, roles, dst, out_slot, [*couplings, *added], (*seen, dst), sinks)
@@ -233,6 +235,18 @@ def _read_element(ctx: Context, step: Step) -> Element:
         raise
     except DFTError as exc:
         raise CedarFormatError(f"{ctx.path}: step '{step.name}' ({step.type}): {exc}") from None
+    except (TypeError, ValueError, AttributeError, KeyError) as exc:
+        raise wrong_type(ctx.path, step, exc) from None
+
+
+def wrong_type(path: str, step: Step, exc: Exception) -> CedarFormatError:
+    """A value of the wrong type met while reading a step (a string where a list or a number
+    belongs, a list where an object does), as a located error with the fix."""
+    return CedarFormatError(
+        f"{path}: step '{step.name}' ({step.type}): a value has the wrong type ({exc}); cedar "
+        'writes numbers as strings ("5"), sizes and sigmas as lists (["50"]), kernels and '
+        "sigmoids as objects"
+    )
 
 
 def _check_output_slots(ctx: Context, roles: dict[str, str]) -> None:
