@@ -98,3 +98,87 @@ class IndexMemoryParameters:
                 "IndexMemoryParameters: write_gain must make only the AND of all three write "
                 f"inputs supra-threshold (2 x gain < {-self.resting_level} < 3 x gain)"
             )
+
+
+# -- scene memory ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SceneMemoryParameters:
+    """Scene memory (MODEL.md 4.1, 5): space x hue working memory on the table plane with the
+    three-layer change detection of Johnson et al. (2009): contrast field CF (u), shared
+    inhibition (v), working memory WM (w), all (rows, cols, hue) on a coarse table grid.
+
+    Times in ms (the cosivina preset's 20 / 5 steps become 60 / 20 ms, keeping tau_u / tau_v
+    about 3); gains in activation units; widths in samples (hue samples of 360 / hue_samples
+    degrees). Kernels have sigma 0 across space: every table sample is its own 1-D hue field
+    with the preset's dynamics, so an object's memory peak does not depend on its size and two
+    objects side by side do not interact; space only enters through the inputs.
+    """
+
+    # m per sample of the scene-memory grid: 3.3 cm, 18 x 15 on the 0.6 x 0.5 m table (18 k
+    # neurons with 16 hues; 2.5 cm would be 33 k, 5 cm merges neighbouring objects)
+    resolution: float = 0.1 / 3
+    hue_samples: int = 16  # 22.5 deg each: the 8 palette hues are >= 24 deg apart
+    resting_level: float = -5.0
+    beta: float = 4.0  # logistic, the preset's
+    # -- gates: the attended place (2-D) and the attended hue (1-D), each the AND of the
+    # perception port and the attention node: -5 + 4 + 4 = +3 with both, -1 with one
+    gate_tau: float = 20.0
+    gate_gain: float = 4.0
+    gate_noise: float = 0.05
+    attending_gain: float = 10.0  # the attention detector's output (0..1) into the node: -5 + 10
+    # -- the three layers
+    tau_contrast: float = 60.0
+    tau_inhibition: float = 20.0
+    tau_memory: float = 60.0
+    noise_contrast: float = 0.5  # the preset's 2 / 1 / 2 per sqrt(step) would be ~4x larger
+    noise_inhibition: float = 0.0  # in ms units; little noise keeps stored hues in place
+    noise_memory: float = 0.5
+    # Each ridge (place, hue) brings a stimulus of 9 (the preset's test amplitude 8-10); CF rests
+    # at resting_level - stimulus, so one ridge alone leaves it at rest and only the
+    # intersection (the attended object) is a stimulus
+    stimulus: float = 9.0
+    memory_input: float = 0.2  # a_w: WM takes a fifth of the stimulus directly
+    hue_sigma_contrast: float = 0.7  # the preset's sigma 3 for a stimulus of sigma 3 ...
+    hue_sigma_excitation: float = 1.2  # ... 5 ...
+    hue_sigma_local_inhibition: float = 2.3  # ... 10 ...
+    hue_sigma_memory_inhibition: float = 4.7  # ... 20, scaled to a hue peak of ~0.7 samples
+    contrast_excitation: float = 15.0  # u -> u
+    contrast_to_inhibition: float = 10.0  # u -> v
+    # u -> w: a change writes memory (the preset has 20; 25 lets the new hue of a recoloured
+    # object form against the erase and the old peak's inhibition, measured: 20 fails)
+    contrast_to_memory: float = 25.0
+    inhibition_to_contrast: float = 20.0  # v -> u: what memory holds is no contrast
+    inhibition_to_memory: float = 35.0  # v -> w
+    memory_to_inhibition: float = 12.5  # w -> v
+    memory_excitation: float = 25.0  # w -> w: self-sustained
+    # -- change node: peak detector on CF (the maximum of its output, so an object of any size
+    # counts), no self-excitation: it follows the contrast peak and ends with it
+    change_tau: float = 20.0
+    change_gain: float = 7.0  # -5 + 7 x f(u) > 0 once a CF sample is well above threshold
+    # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
+    # memory at that place for every hue; weaker than CF's drive of the new hue
+    erase_inhibition: float = 5.0  # 8 also kept the new hue down; 4 let the old one linger
+    # -- vacancy: table seen without an object at a place (fraction of the place's pixels);
+    # -5 + 7 * 0.75 > 0: three quarters of a place must be table to erase it
+    vacancy_tau: float = 20.0
+    vacancy_gain: float = 7.0
+    vacancy_inhibition: float = 10.0
+    # -- recall: cue hue AND memory (3-D, no interaction) -> place of a remembered match (2-D)
+    recall_tau: float = 20.0
+    recall_gain: float = 3.5  # -5 + 3.5 + 3.5 = +2 with both, -1.5 with one
+    recall_place_gain: float = 6.0  # summed over hue into the 2-D recall field
+    recall_noise: float = 0.05
+
+    def __post_init__(self) -> None:
+        if not self.resolution > 0 or self.hue_samples < 4:
+            raise ValueError(
+                "SceneMemoryParameters: resolution must be > 0 m and hue_samples >= 4, got "
+                f"{self.resolution} and {self.hue_samples}"
+            )
+        for name in ("gate_gain", "recall_gain"):
+            gain = getattr(self, name)
+            if not gain < -self.resting_level < 2 * gain:
+                raise ValueError(
+                    f"SceneMemoryParameters: {name} = {gain} must make only the AND of two "
+                    f"inputs supra-threshold ({gain} < {-self.resting_level} < 2 x {gain})"
+                )

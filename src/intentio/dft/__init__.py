@@ -24,6 +24,7 @@ from .couplings import (
     FieldConvolution,
     Flip,
     Projection,
+    Resize,
     StaticGain,
     WeightMatrix,
 )
@@ -76,6 +77,7 @@ __all__ = [
     "Projection",
     "Recorder",
     "Recording",
+    "Resize",
     "ShapeMismatchError",
     "Sigmoid",
     "Source",

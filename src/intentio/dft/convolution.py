@@ -151,8 +151,15 @@ class ConvolutionOperator:
         self._bands = []
         for k in self.kernels:
             bands = [self._band(d, f, a) for d, (f, a) in enumerate(zip(k.factors(), k.anchors()))]
-            bands[-1] = np.ascontiguousarray(bands[-1].T)  # the last axis multiplies from the right
-            self._bands.append([b.astype(self.dtype) for b in bands])
+            # a single-sample factor (sigma 0 along that dimension) is a scalar: fold it into
+            # the last band and skip its matmul (a stack of 1-D fields along one axis)
+            scale = 1.0
+            for d, (factor, anchor) in enumerate(zip(k.factors(), k.anchors())):
+                if d < self.ndim - 1 and len(factor) == 1 and anchor == 0:
+                    scale *= float(factor[0])
+                    bands[d] = None
+            bands[-1] = np.ascontiguousarray(bands[-1].T) * scale  # multiplies from the right
+            self._bands.append([None if b is None else b.astype(self.dtype) for b in bands])
         self._buffers: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def _apply_separable(self, stack: np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -168,6 +175,8 @@ class ConvolutionOperator:
         for i, bands in enumerate(self._bands):
             np.matmul(stack.reshape(-1, last), bands[-1], out=current.reshape(-1, last))
             for axis in range(self.ndim - 1, 0, -1):  # stack axes ndim-1 .. 1
+                if bands[axis - 1] is None:
+                    continue
                 pre, post = int(np.prod(sizes[:axis])), int(np.prod(sizes[axis + 1 :]))
                 np.matmul(
                     bands[axis - 1],

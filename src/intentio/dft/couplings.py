@@ -381,3 +381,77 @@ class WeightMatrix(Coupling):
             return result
 
         return apply
+
+
+def resize_matrix(n_in: int, n_out: int, interpolation: str) -> np.ndarray:
+    """The ``n_out x n_in`` matrix that resizes one dimension as cedar's Resize (OpenCV's
+    geometry: sample centres aligned, ``x_in = (x_out + 0.5) * n_in / n_out - 0.5``).
+
+    ``'linear'`` interpolates between the two nearest input samples (borders replicated);
+    ``'area'`` averages the input over each output sample's footprint (for shrinking).
+    """
+    scale = n_in / n_out
+    matrix = np.zeros((n_out, n_in))
+    if interpolation == "linear":
+        source = np.clip((np.arange(n_out) + 0.5) * scale - 0.5, 0.0, n_in - 1)
+        low = np.floor(source).astype(int)
+        high = np.minimum(low + 1, n_in - 1)
+        frac = source - low
+        np.add.at(matrix, (np.arange(n_out), low), 1.0 - frac)
+        np.add.at(matrix, (np.arange(n_out), high), frac)
+        return matrix
+    edges = np.arange(n_out + 1) * scale
+    cells = np.arange(n_in)
+    for j in range(n_out):
+        overlap = np.minimum(cells + 1, edges[j + 1]) - np.maximum(cells, edges[j])
+        matrix[j] = np.clip(overlap, 0.0, None) / scale
+    return matrix
+
+
+class Resize(Coupling):
+    """cedar's Resize: change the number of samples of every dimension (``output_sizes``), by
+    ``interpolation`` 'linear' or 'area' (averaging, for shrinking). Separable: one small matrix
+    per dimension, so a 60x50 -> 24x20 resize costs ~0.1 M multiply-adds, not a dense 3000x480."""
+
+    parameters = ("output_sizes", "interpolation")
+    INTERPOLATIONS = ("linear", "area")
+
+    def __init__(self, output_sizes: Sequence[int], interpolation: str = "linear") -> None:
+        self.output_sizes = tuple(int(s) for s in output_sizes)
+        self.interpolation = str(interpolation).lower()
+        if self.interpolation not in self.INTERPOLATIONS:
+            raise ParameterError(
+                f"Resize: interpolation must be one of {self.INTERPOLATIONS}, got {interpolation!r}"
+            )
+        if any(s < 1 for s in self.output_sizes):
+            raise ParameterError(f"Resize: output_sizes must be >= 1, got {self.output_sizes}")
+
+    def output_shape(self, input_shape):
+        if len(input_shape) != len(self.output_sizes):
+            raise ShapeMismatchError(
+                f"Resize: output_sizes {self.output_sizes} has {len(self.output_sizes)} "
+                f"dimensions but the input is {len(input_shape)}-D {input_shape}; give one size "
+                "per input dimension"
+            )
+        return self.output_sizes
+
+    def matrices(self, input_shape: tuple[int, ...]) -> list[np.ndarray | None]:
+        """The matrix of each dimension (None where the size does not change)."""
+        return [
+            None if n_in == n_out else resize_matrix(n_in, n_out, self.interpolation)
+            for n_in, n_out in zip(input_shape, self.output_shape(input_shape))
+        ]
+
+    def build(self, input_shape, architecture, dtype):
+        steps = [
+            (axis, np.ascontiguousarray(m, dtype=dtype))
+            for axis, m in enumerate(self.matrices(input_shape))
+            if m is not None
+        ]
+
+        def apply(x):
+            for axis, matrix in steps:
+                x = np.moveaxis(np.tensordot(matrix, x, axes=([1], [axis])), 0, axis)
+            return np.ascontiguousarray(x)
+
+        return apply

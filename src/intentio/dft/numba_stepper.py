@@ -24,6 +24,7 @@ from .couplings import (
     FieldConvolution,
     Flip,
     Projection,
+    Resize,
     StaticGain,
     WeightMatrix,
 )
@@ -37,7 +38,7 @@ from .stepper import _group_key, _is_constant
 if TYPE_CHECKING:
     from .architecture import Architecture
 
-NUMPY_ONLY = (Convolution, FieldConvolution)
+NUMPY_ONLY = (Convolution, FieldConvolution, Resize)
 BLOCK = 64  # steps whose noise is drawn at once
 
 

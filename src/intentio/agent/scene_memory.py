@@ -1,0 +1,249 @@
+"""Scene memory: what hue is where on the table, updated by change detection (MODEL.md 4.1, 5).
+
+Three (rows, cols, hue) fields on a coarse table grid form the three-layer change detector of
+Johnson et al. (2009): the contrast field CF (``contrast``) is driven by the attended object,
+the shared inhibitory layer (``inhibition``) is driven by CF and by working memory, and working
+memory (``memory``) holds one self-sustained peak per remembered object. Where memory already
+holds the attended hue, the inhibitory layer keeps CF below threshold; a novel entry (a new
+object, or a known place with a new hue) makes a CF peak, which writes memory.
+
+Inputs (ports):
+
+- ``attended_location`` (table grid, 1 cm): the attended object's place, e.g. perception's
+  allocentric attention peak; ``attended_hue`` (n_hue, cyclic, sample k at k * 360 / n_hue):
+  its hue; ``attending`` (0-D): the attention peak detector. Place and hue each pass an AND with
+  ``attending`` (the ``place`` and ``hue`` gates), so only the attended object is written. Their
+  ridges intersect in CF and memory.
+- ``empty`` (table grid): evidence of table without an object, the fraction of the place's
+  pixels that show bare table (:func:`vacancy_evidence` computes it from the retinal features).
+- ``cue_hue`` (n_hue): the searched hue (perception's cue field).
+
+Updates beyond the preset (MODEL.md 5.3): the ``change`` node detects a CF peak; its AND with
+the attended place (``erase``) inhibits memory at that place for every hue, so a recoloured
+object's old hue decays while CF drives the new one. A moved object is forgotten where the
+robot sees bare table (``vacancy`` inhibits memory there for every hue); at its new place it is
+a novel entry like any other.
+
+Outputs (ports): ``memory`` (rows, cols, hue), ``contrast`` (rows, cols, hue), ``change``
+(0-D), ``recall`` (rows, cols): places whose remembered hue matches the cue (memory AND cue
+ridge, summed over hue). All are on :attr:`SceneMemory.memory_grid`; couple ``recall`` to a
+1 cm table-grid field with :func:`recall_on_table_grid`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from intentio.dft import (
+    Architecture,
+    Convolution,
+    ExpSigmoid,
+    GaussKernel,
+    NeuralField,
+    Projection,
+    Resize,
+    StaticGain,
+    WeightMatrix,
+)
+
+from .parameters import SceneMemoryParameters
+from .ports import InputPort, OutputPort
+from .table_grid import TableGrid
+
+BORDERS = ("zero", "zero", "cyclic")  # table rows, table cols, hue
+
+
+@dataclass(frozen=True)
+class SceneMemory:
+    """Handle of a scene memory inside an architecture."""
+
+    prefix: str
+    grid: TableGrid  # the shared table grid of the input ports
+    memory_grid: TableGrid  # the coarser grid of the scene-memory fields
+    hue_samples: int
+    inputs: dict[str, InputPort]
+    outputs: dict[str, OutputPort]
+
+
+def memory_grid_for(grid: TableGrid, resolution: float) -> TableGrid:
+    """The coarse grid over the same table extent as ``grid`` (raises if it does not fit)."""
+    extent = (grid.rows * grid.resolution, grid.cols * grid.resolution)
+    rows, cols = (max(1, round(e / resolution)) for e in extent)
+    if not all(math.isclose(n * resolution, e, abs_tol=1e-9) for n, e in zip((rows, cols), extent)):
+        raise ValueError(
+            f"scene memory: resolution {resolution} m does not divide the table grid's extent "
+            f"{extent[0]:g} x {extent[1]:g} m; choose a divisor (e.g. 0.025, 0.05)"
+        )
+    return TableGrid(grid.x_min, grid.y_min, rows, cols, resolution)
+
+
+def cyclic_resample(n_in: int, n_out: int) -> np.ndarray:
+    """``n_out x n_in`` weights from one cyclic hue sampling to another (sample k at
+    k * 360 / n): triangles one output sample wide, normalised to unit row sum."""
+    angle_in = np.arange(n_in) / n_in
+    angle_out = np.arange(n_out) / n_out
+    distance = np.abs(angle_out[:, None] - angle_in[None, :])
+    distance = np.minimum(distance, 1.0 - distance) * max(n_in, n_out)
+    weights = np.clip(1.0 - distance * min(n_in, n_out) / max(n_in, n_out), 0.0, None)
+    return weights / weights.sum(axis=1, keepdims=True)
+
+
+def recall_on_table_grid(memory: SceneMemory) -> Resize:
+    """The coupling that brings ``recall`` (memory grid) onto the 1 cm table grid."""
+    return Resize(memory.grid.shape, "linear")
+
+
+def vacancy_evidence(
+    table_xy: np.ndarray, saliency: np.ndarray, grid: TableGrid, smoothing: float = 1.0
+) -> np.ndarray:
+    """The ``empty`` input: per table-grid sample, the fraction of retinal cells seen there
+    that show bare table (saliency < 0.5), smoothed over ``smoothing`` samples; 0 where
+    nothing is seen. ``table_xy`` (r, c, 2) and ``saliency`` (r, c) are the retinal features."""
+    from scipy.ndimage import gaussian_filter
+
+    xy = np.asarray(table_xy, float).reshape(-1, 2)
+    bare = np.asarray(saliency, float).reshape(-1) < 0.5
+    seen = np.isfinite(xy).all(axis=1)
+    row, col = grid.to_samples(xy[seen, 0], xy[seen, 1])
+    edges = (np.arange(grid.rows + 1) - 0.5, np.arange(grid.cols + 1) - 0.5)
+    total = np.histogram2d(row, col, bins=edges)[0]
+    table = np.histogram2d(row[bare[seen]], col[bare[seen]], bins=edges)[0]
+    total = gaussian_filter(total, smoothing, mode="constant")
+    table = gaussian_filter(table, smoothing, mode="constant")
+    return np.where(total > 0.25, table / np.maximum(total, 1e-12), 0.0)
+
+
+def build_scene_memory(
+    arch: Architecture,
+    params: SceneMemoryParameters | None,
+    grid: TableGrid,
+    n_hue: int,
+    prefix: str = "scene_memory.",
+) -> SceneMemory:
+    """Add the scene memory under ``prefix``; return its ports (see the module docstring)."""
+    p = params or SceneMemoryParameters()
+    coarse = memory_grid_for(grid, p.resolution)
+    n_h = p.hue_samples
+    plane = coarse.shape
+    space_hue = (*plane, n_h)
+    sigmoid = ExpSigmoid(beta=p.beta)
+    hue_map = WeightMatrix(cyclic_resample(n_hue, n_h))
+
+    def field(name, sizes, tau, noise, kernels=(), resting_level=p.resting_level, border="zero"):
+        return arch.add(
+            NeuralField(
+                prefix + name,
+                sizes=sizes,
+                tau=tau,
+                resting_level=resting_level,
+                sigmoid=sigmoid,
+                lateral_kernels=kernels,
+                input_noise_gain=noise,
+                border=border,
+            )
+        )
+
+    def hue_kernel(amplitude, sigma):
+        return GaussKernel(amplitude, sigmas=(0.0, 0.0, sigma))
+
+    def connect(source, target, *couplings):
+        arch.connect(prefix + source, prefix + target, *couplings)
+
+    ridge_over_hue = Projection((0, 1), space_hue)
+    ridge_over_space = Projection((2,), space_hue)
+
+    # -- gates: the attended place and hue, each only while attending
+    field("attending", (), p.gate_tau, p.gate_noise)
+    field("place", plane, p.gate_tau, p.gate_noise)
+    field("hue", (n_h,), p.gate_tau, p.gate_noise, border="cyclic")
+    gate = StaticGain(p.gate_gain)
+    connect("attending", "place", Projection((), plane), gate)
+    connect("attending", "hue", Projection((), (n_h,)), gate)
+
+    # -- the three layers
+    field(
+        "contrast",
+        space_hue,
+        p.tau_contrast,
+        p.noise_contrast,
+        hue_kernel(p.contrast_excitation, p.hue_sigma_contrast),
+        resting_level=p.resting_level - p.stimulus,  # one ridge alone: rest; both: stimulus
+        border=BORDERS,
+    )
+    field("inhibition", space_hue, p.tau_inhibition, p.noise_inhibition, border=BORDERS)
+    field(
+        "memory",
+        space_hue,
+        p.tau_memory,
+        p.noise_memory,
+        hue_kernel(p.memory_excitation, p.hue_sigma_contrast),
+        border=BORDERS,
+    )
+    for target, gain in (("contrast", p.stimulus), ("memory", p.stimulus * p.memory_input)):
+        connect("place", target, ridge_over_hue, StaticGain(gain))
+        connect("hue", target, ridge_over_space, StaticGain(gain))
+
+    def convolve(amplitude, sigma):
+        return Convolution(hue_kernel(amplitude, sigma), border=BORDERS)
+
+    connect("contrast", "inhibition", convolve(p.contrast_to_inhibition, p.hue_sigma_excitation))
+    connect("contrast", "memory", convolve(p.contrast_to_memory, p.hue_sigma_excitation))
+    connect(
+        "inhibition",
+        "contrast",
+        convolve(-p.inhibition_to_contrast, p.hue_sigma_local_inhibition),
+    )
+    connect(
+        "inhibition", "memory", convolve(-p.inhibition_to_memory, p.hue_sigma_memory_inhibition)
+    )
+    connect("memory", "inhibition", convolve(p.memory_to_inhibition, p.hue_sigma_excitation))
+
+    # -- change: a CF peak; erase: change AND attended place -> memory off there, every hue
+    field("change", (), p.change_tau, p.gate_noise)
+    connect(
+        "contrast", "change", Projection((None, None, None), (), "max"), StaticGain(p.change_gain)
+    )
+    field("erase", plane, p.gate_tau, p.gate_noise)
+    connect("change", "erase", Projection((), plane), gate)
+    connect("place", "erase", gate)
+    connect("erase", "memory", ridge_over_hue, StaticGain(-p.erase_inhibition))
+
+    # -- vacancy: bare table seen at a place -> memory off there, every hue
+    field("vacancy", plane, p.vacancy_tau, p.gate_noise)
+    connect("vacancy", "memory", ridge_over_hue, StaticGain(-p.vacancy_inhibition))
+
+    # -- recall: memory AND cue hue, summed over hue onto the plane
+    field("match", space_hue, p.recall_tau, 0.0, border=BORDERS)
+    connect("memory", "match", StaticGain(p.recall_gain))
+    field("recall", plane, p.recall_tau, p.recall_noise)
+    connect("match", "recall", Projection((0, 1, None), plane), StaticGain(p.recall_place_gain))
+
+    inputs = {
+        "attended_location": InputPort(
+            prefix + "place", couplings=(Resize(plane, "area"), gate), shape=grid.shape
+        ),
+        "attended_hue": InputPort(prefix + "hue", couplings=(hue_map, gate), shape=(n_hue,)),
+        "attending": InputPort(
+            prefix + "attending", couplings=(StaticGain(p.attending_gain),), shape=()
+        ),
+        "empty": InputPort(
+            prefix + "vacancy",
+            couplings=(Resize(plane, "area"), StaticGain(p.vacancy_gain)),
+            shape=grid.shape,
+        ),
+        "cue_hue": InputPort(
+            prefix + "match",
+            couplings=(hue_map, ridge_over_space, StaticGain(p.recall_gain)),
+            shape=(n_hue,),
+        ),
+    }
+    outputs = {
+        "memory": OutputPort(prefix + "memory", shape=space_hue),
+        "contrast": OutputPort(prefix + "contrast", shape=space_hue),
+        "change": OutputPort(prefix + "change", shape=()),
+        "recall": OutputPort(prefix + "recall", shape=plane),
+    }
+    return SceneMemory(prefix, grid, coarse, n_h, inputs, outputs)
