@@ -124,12 +124,15 @@ def test_three_attended_objects_are_memorised_at_their_places_and_hues(memorised
     assert (memorised.field("memory").output > 0.5).sum(axis=2).max() <= 3  # one peak a place
 
 
-def test_recoloured_object_changes_memory_at_its_place_only(memorised):
-    seen = memorised.attend("cyan", OBJECTS["red"])  # the red object is now cyan
+@pytest.mark.parametrize("recoloured,colour", [("red", "cyan"), ("blue", "purple")])
+def test_recoloured_object_changes_memory_at_its_place_only(memorised, recoloured, colour):
+    # blue -> purple: neighbouring palette hues, 43 deg apart (2 hue samples)
+    seen = memorised.attend(colour, OBJECTS[recoloured])
     assert seen["contrast"] > 0 and seen["change"] > 0  # change detected
-    assert memorised.remembers(OBJECTS["red"], "cyan"), memorised.hue_at(OBJECTS["red"])
-    for colour in ("green", "blue"):
-        assert memorised.remembers(OBJECTS[colour], colour)
+    place = OBJECTS[recoloured]
+    assert memorised.remembers(place, colour), memorised.hue_at(place)
+    for other in set(OBJECTS) - {recoloured}:
+        assert memorised.remembers(OBJECTS[other], other)
 
 
 def test_unchanged_object_makes_no_contrast_peak_and_no_memory_change(memorised):

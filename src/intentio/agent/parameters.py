@@ -140,7 +140,9 @@ class SceneMemoryParameters:
     memory_input: float = 0.2  # a_w: WM takes a fifth of the stimulus directly
     hue_sigma_contrast: float = 0.7  # the preset's sigma 3 for a stimulus of sigma 3 ...
     hue_sigma_excitation: float = 1.2  # ... 5 ...
-    hue_sigma_local_inhibition: float = 2.3  # ... 10 ...
+    # ... 10 (scaled: 2.3) narrowed to 1.2, so a hue 2 samples (45 deg) from a remembered one
+    # breaks through CF (blue -> purple is detected)
+    hue_sigma_local_inhibition: float = 1.2
     hue_sigma_memory_inhibition: float = 4.7  # ... 20, scaled to a hue peak of ~0.7 samples
     contrast_excitation: float = 15.0  # u -> u
     contrast_to_inhibition: float = 10.0  # u -> v
@@ -151,13 +153,17 @@ class SceneMemoryParameters:
     inhibition_to_memory: float = 35.0  # v -> w
     memory_to_inhibition: float = 12.5  # w -> v
     memory_excitation: float = 25.0  # w -> w: self-sustained
+    # one hue per place (Schneegans et al. 2016's wm_c): memory's output summed over hue at a
+    # place inhibits every hue there, so the new hue of a recoloured object, driven by CF,
+    # pushes out the old one
+    hue_competition: float = 2.5  # scanned: 2-3 work; 4 breaks the peaks themselves
     # -- change node: peak detector on CF (the maximum of its output, so an object of any size
     # counts), no self-excitation: it follows the contrast peak and ends with it
     change_tau: float = 20.0
     change_gain: float = 7.0  # -5 + 7 x f(u) > 0 once a CF sample is well above threshold
     # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
     # memory at that place for every hue; weaker than CF's drive of the new hue
-    erase_inhibition: float = 5.0  # 8 also kept the new hue down; 4 let the old one linger
+    erase_inhibition: float = 7.0  # with hue_competition, 5-8 work (scanned)
     # -- vacancy: table seen without an object at a place (fraction of the place's pixels);
     # -5 + 7 * 0.75 > 0: three quarters of a place must be table to erase it
     vacancy_tau: float = 20.0

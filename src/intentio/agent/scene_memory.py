@@ -200,6 +200,13 @@ def build_scene_memory(
         "inhibition", "memory", convolve(-p.inhibition_to_memory, p.hue_sigma_memory_inhibition)
     )
     connect("memory", "inhibition", convolve(p.memory_to_inhibition, p.hue_sigma_excitation))
+    connect(
+        "memory",
+        "memory",
+        Projection((0, 1, None), plane),
+        ridge_over_hue,
+        StaticGain(-p.hue_competition),
+    )
 
     # -- change: a CF peak; erase: change AND attended place -> memory off there, every hue
     field("change", (), p.change_tau, p.gate_noise)
