@@ -12,6 +12,7 @@ import numpy as np
 
 from .assets import ARM_JOINTS, CAMERA_FOVY, CAMERA_MAST, FINGER_TRAVEL, HOME, build_mjcf
 from .camera import CameraPose, Intrinsics, pan_tilt_towards
+from .palette import COLOURS
 from .rendering import RGBDCamera
 from .robot import ArmController, ArmLimits
 from .scene import Scene, load_scene
@@ -273,3 +274,32 @@ class World:
         if self._eye is not None:
             self._eye.close()
             self._eye = None
+
+    # -- evaluation and test harness only (the agent never calls these) ----------------------
+    def move_object(self, name: str, xy, yaw: float | None = None) -> None:
+        """Put an object at table point ``xy`` (m), at rest, keeping its height, and its yaw
+        unless ``yaw`` (radians) is given. For tests and evaluation of change detection."""
+        if name not in self.names:
+            raise KeyError(f"move_object: no object {name!r}; objects: {', '.join(self.names)}")
+        joint = self.model.joint(f"obj:{name}")
+        qpos, dof = joint.qposadr[0], joint.dofadr[0]
+        self.data.qpos[qpos : qpos + 2] = np.asarray(xy, dtype=float)
+        if yaw is not None:
+            self.data.qpos[qpos + 3 : qpos + 7] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+        self.data.qvel[dof : dof + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
+    def recolour_object(self, name: str, colour: str) -> None:
+        """Give every geom of an object a palette colour (rgba); ``ground_truth`` reports it.
+        For tests and evaluation of change detection."""
+        if colour not in COLOURS:
+            raise KeyError(
+                f"recolour_object: unknown colour {colour!r}; colours: {', '.join(COLOURS)}"
+            )
+        rgba = (*COLOURS[colour], 1.0)
+        for geom in self.object_geoms(name):
+            self.model.geom_rgba[geom] = rgba
+        objects = list(self.scene.objects)  # a new scene: the caller's stays as it was
+        index = self.names.index(name)
+        objects[index] = objects[index].model_copy(update={"color": colour})
+        self.scene = self.scene.model_copy(update={"objects": objects})
