@@ -12,6 +12,7 @@ from intentio.agent.scene_memory import (
     cyclic_resample,
     memory_grid_for,
     recall_on_table_grid,
+    vacancy_evidence,
 )
 from intentio.agent.table_grid import TableGrid
 from intentio.dft import Architecture, ExternalInput, NeuralField
@@ -28,6 +29,7 @@ PORTS = {
 }
 OBJECTS = {"red": (0.12, 0.14), "green": (-0.02, -0.05), "blue": (0.20, -0.12)}
 CELL = SceneMemoryParameters().resolution
+DT = 5.0  # ms; the tests also pass at 2 and 10 (checked by hand)
 
 
 class Scripted:
@@ -36,7 +38,7 @@ class Scripted:
     def __init__(
         self, backend: str, seed: int = 1, params: SceneMemoryParameters | None = None
     ) -> None:
-        self.arch = Architecture(dt=5.0, seed=seed, backend=backend)
+        self.arch = Architecture(dt=DT, seed=seed, backend=backend)
         self.memory = build_scene_memory(self.arch, params, GRID, N_HUE)
         for name, shape in PORTS.items():
             self.arch.add(ExternalInput(f"test.{name}", shape))
@@ -213,3 +215,21 @@ def test_grid_and_hue_mappings():
     weights = cyclic_resample(36, 16)
     np.testing.assert_allclose(weights.sum(axis=1), 1.0)
     assert weights[0, 35] > 0 and weights[0, 1] > 0  # cyclic around 0 deg
+
+
+def test_vacancy_evidence_is_the_bare_table_fraction_where_the_camera_sees():
+    # a retina seeing the table patch x in [0, 0.2], y in [-0.1, 0.1] with one object at
+    # (0.1, 0): the object's cells are salient
+    rows, cols = np.mgrid[0:40, 0:40]
+    xy = np.stack([rows * 0.005, cols * 0.005 - 0.1], axis=-1)
+    saliency = (np.hypot(xy[..., 0] - 0.1, xy[..., 1]) < 0.03).astype(float)
+    xy[0, :] = np.nan  # rays that miss the table
+    empty = vacancy_evidence(xy, saliency, GRID)
+    assert empty.shape == GRID.shape
+    at = {
+        p: empty[tuple(int(round(float(v))) for v in GRID.to_samples(*p))]
+        for p in [(0.05, 0.05), (0.1, 0.0), (-0.2, 0.1)]
+    }
+    assert at[(0.05, 0.05)] > 0.9  # bare table in view
+    assert at[(0.1, 0.0)] < 0.1  # the object
+    assert at[(-0.2, 0.1)] == 0.0  # not in view: no evidence

@@ -20,7 +20,9 @@ Inputs (ports):
 
 Updates beyond the preset (MODEL.md 5.3): the ``change`` node detects a CF peak; its AND with
 the attended place (``erase``) inhibits memory at that place for every hue, so a recoloured
-object's old hue decays while CF drives the new one. A moved object is forgotten where the
+object's old hue decays while CF drives the new one. Memory also holds one hue per place (its
+output summed over hue inhibits every hue there, as ``wm_c`` of Schneegans et al. 2016), so the
+CF-driven new hue pushes the old one out. A moved object is forgotten where the
 robot sees bare table (``vacancy`` inhibits memory there for every hue); at its new place it is
 a novel entry like any other.
 

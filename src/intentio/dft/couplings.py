@@ -7,6 +7,7 @@ once. Couplings chain: ``arch.connect(a, b, Projection(...), StaticGain(2.0))``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
@@ -443,15 +444,21 @@ class Resize(Coupling):
         ]
 
     def build(self, input_shape, architecture, dtype):
-        steps = [
-            (axis, np.ascontiguousarray(m, dtype=dtype))
-            for axis, m in enumerate(self.matrices(input_shape))
-            if m is not None
-        ]
+        # one matmul per resized axis: (out, n) @ (pre, n, post) into a buffer made once
+        steps = []
+        shape = tuple(input_shape)
+        for axis, matrix in enumerate(self.matrices(input_shape)):
+            if matrix is None:
+                continue
+            pre, post = math.prod(shape[:axis]), math.prod(shape[axis + 1 :])
+            shape = (*shape[:axis], matrix.shape[0], *shape[axis + 1 :])
+            buffer = np.empty((pre, matrix.shape[0], post), dtype=dtype)
+            steps.append((np.ascontiguousarray(matrix, dtype=dtype), (pre, -1, post), buffer))
+        output_shape = self.output_sizes
 
         def apply(x):
-            for axis, matrix in steps:
-                x = np.moveaxis(np.tensordot(matrix, x, axes=([1], [axis])), 0, axis)
-            return np.ascontiguousarray(x)
+            for matrix, view, buffer in steps:
+                x = np.matmul(matrix, x.reshape(view), out=buffer)
+            return x.reshape(output_shape)
 
         return apply
