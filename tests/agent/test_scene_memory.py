@@ -16,7 +16,7 @@ from intentio.agent.scene_memory import (
 )
 from intentio.agent.table_grid import TableGrid
 from intentio.dft import Architecture, ExternalInput, NeuralField
-from intentio.world.palette import hue_degrees
+from intentio.world.palette import COLOURS, hue_degrees
 
 GRID = TableGrid.over_table((0.6, 0.5), resolution=0.01)
 N_HUE = 36  # perception's hue sampling (vision front end default)
@@ -86,12 +86,17 @@ class Scripted:
         return float(np.degrees(mean) % 360.0)
 
     def remembers(self, xy, colour: str) -> bool:
-        """A memory peak at the point, at the colour's hue (within half a hue sample)."""
+        """A memory peak at the point whose hue is nearer to the colour's than to any other
+        palette colour's (the palette's hues are 24 deg or more apart)."""
         hue = self.hue_at(xy)
         if hue is None:
             return False
-        error = abs(hue - hue_degrees(colour)) % 360.0
-        return min(error, 360.0 - error) <= 180.0 / self.memory.hue_samples
+
+        def distance(other: str) -> float:
+            error = abs(hue - hue_degrees(other)) % 360.0
+            return min(error, 360.0 - error)
+
+        return min(COLOURS, key=distance) == colour
 
 
 def disc(x: float, y: float, radius: float = 0.025) -> np.ndarray:
@@ -233,3 +238,81 @@ def test_vacancy_evidence_is_the_bare_table_fraction_where_the_camera_sees():
     assert at[(0.05, 0.05)] > 0.9  # bare table in view
     assert at[(0.1, 0.0)] < 0.1  # the object
     assert at[(-0.2, 0.1)] == 0.0  # not in view: no evidence
+
+
+# -- in the world, through the vision front end ---------------------------------------------
+WORLD_SCENE = """
+table: {size: [0.6, 0.5]}
+objects:
+  - {shape: cube, color: red, position: [0.12, 0.14]}
+  - {shape: cylinder, color: green, position: [-0.02, -0.08]}
+  - {shape: sphere, color: blue, position: [0.18, -0.12]}
+"""
+
+
+def foveal_object(features) -> tuple[np.ndarray, np.ndarray]:
+    """Scripted perception (a labelled stand-in for perception's FVF and attended colour):
+    the salient retinal cells connected to the image centre, as a table-grid location
+    (1 cm samples they fall on) and a hue peak (their summed hue input above half its max)."""
+    from scipy.ndimage import binary_dilation, label
+
+    labels, _ = label(features.saliency > 0.5)
+    rows, cols = features.saliency.shape
+    centre = labels[rows // 2 - 3 : rows // 2 + 4, cols // 2 - 3 : cols // 2 + 4]
+    assert centre.max() > 0, "no object at the fovea"
+    cells = labels == np.bincount(centre[centre > 0]).argmax()
+    xy = features.table_xy[cells]
+    xy = xy[np.isfinite(xy).all(axis=1)]
+    row, col = GRID.to_samples(xy[:, 0], xy[:, 1])
+    location = np.zeros(GRID.shape)
+    location[np.round(row).astype(int), np.round(col).astype(int)] = 1.0
+    location = binary_dilation(location, iterations=1).astype(float)
+    hue = features.hue[cells].sum(axis=0)
+    return location, (hue > 0.5 * hue.max()).astype(float)
+
+
+def fixate(world, scripted: Scripted, name: str, duration: float = 600.0) -> dict[str, float]:
+    """Point the camera at an object (scripted gaze), let the scene memory attend it."""
+    from intentio.agent.io import encode_observation
+    from intentio.world import pan_tilt_towards
+    from intentio.world.assets import CAMERA_MAST
+
+    position = next(s.position for s in world.ground_truth() if s.name == name)
+    world.command(camera=pan_tilt_towards(position, CAMERA_MAST))
+    world.step(1200.0)
+    features = encode_observation(world.observe(), n_hue=N_HUE)
+    location, hue = foveal_object(features)
+    scripted.set("empty", vacancy_evidence(features.table_xy, features.saliency, GRID))
+    scripted.set("attended_location", location)
+    scripted.set("attended_hue", hue)
+    scripted.set("attending", 1.0)
+    seen = {"contrast": -np.inf, "change": -np.inf}
+    for _ in range(int(duration / 50)):
+        scripted.arch.run(duration=50.0)
+        seen["contrast"] = max(seen["contrast"], scripted.field("contrast").activation.max())
+        seen["change"] = max(seen["change"], float(scripted.field("change").activation))
+    for port in ("attended_location", "attended_hue", "attending", "empty"):
+        scripted.set(port, 0.0)
+    scripted.arch.run(duration=400.0)
+    return seen
+
+
+def test_in_the_world_a_recoloured_object_is_a_change_and_memory_follows(fast_backend):
+    from intentio.world import World, parse_scene_text
+
+    world = World(parse_scene_text(WORLD_SCENE))
+    scripted = Scripted(fast_backend)
+    truth = {s.name: (s.color, s.position[:2]) for s in world.ground_truth()}
+    for name in truth:
+        assert fixate(world, scripted, name)["change"] > 0  # new objects
+    for name, (colour, xy) in truth.items():
+        assert scripted.remembers(xy, colour), (name, scripted.hue_at(xy))
+    world.recolour_object("green_cylinder", "magenta")
+    seen = fixate(world, scripted, "green_cylinder")
+    assert seen["contrast"] > 0 and seen["change"] > 0
+    assert scripted.remembers(truth["green_cylinder"][1], "magenta")
+    seen = fixate(world, scripted, "red_cube")  # unchanged
+    assert seen["contrast"] < 0 and seen["change"] < 0
+    for name in ("red_cube", "blue_sphere"):
+        assert scripted.remembers(truth[name][1], truth[name][0])
+    world.close()

@@ -169,6 +169,14 @@ class SceneMemoryParameters:
     # ... 10 (scaled: 2.3) narrowed to 1.2, so a hue 2 samples (45 deg) from a remembered one
     # breaks through CF (blue -> purple is detected)
     hue_sigma_local_inhibition: float = 1.2
+    # w -> u (the preset has 0): memory inhibits contrast at its hue in its own and the
+    # neighbouring places (as wm_s -> con_s -8 in Schneegans et al. 2016), so seeing an object
+    # again from another angle (its outline falls on other samples) is no change; narrow in hue
+    # so a neighbouring palette hue still is one (measured in the world: without it,
+    # refixations were changes; through v instead, CF's own peaks became too brief)
+    memory_to_contrast: float = 40.0
+    space_sigma_memory_to_contrast: float = 1.0
+    hue_sigma_memory_to_contrast: float = 0.5
     hue_sigma_memory_inhibition: float = 4.7  # ... 20, scaled to a hue peak of ~0.7 samples
     contrast_excitation: float = 15.0  # u -> u
     contrast_to_inhibition: float = 10.0  # u -> v
@@ -186,7 +194,9 @@ class SceneMemoryParameters:
     # -- change node: peak detector on CF (the maximum of its output, so an object of any size
     # counts), no self-excitation: it follows the contrast peak and ends with it
     change_tau: float = 20.0
-    change_gain: float = 7.0  # -5 + 7 x f(u) > 0 once a CF sample is well above threshold
+    # -5 + 12 f(u) > 0 once a CF sample is near threshold: contrast peaks of new objects are
+    # brief (memory takes them over and inhibits CF), 7 missed some in the world
+    change_gain: float = 12.0
     # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
     # memory at that place for every hue; weaker than CF's drive of the new hue
     erase_inhibition: float = 7.0  # with hue_competition, 5-8 work (scanned)
@@ -195,6 +205,10 @@ class SceneMemoryParameters:
     vacancy_tau: float = 20.0
     vacancy_gain: float = 7.0
     vacancy_inhibition: float = 10.0
+    # ... and takes the place out of the attended place: cells at an object's rim that show
+    # mostly table must not make a contrast peak that memory may not take (measured in the
+    # world: the change node then stayed on and its erase wiped the object itself)
+    vacancy_to_place: float = 8.0
     # -- recall: cue hue AND memory (3-D, no interaction) -> place of a remembered match (2-D)
     recall_tau: float = 20.0
     recall_gain: float = 3.5  # -5 + 3.5 + 3.5 = +2 with both, -1.5 with one

@@ -23,8 +23,9 @@ the attended place (``erase``) inhibits memory at that place for every hue, so a
 object's old hue decays while CF drives the new one. Memory also holds one hue per place (its
 output summed over hue inhibits every hue there, as ``wm_c`` of Schneegans et al. 2016), so the
 CF-driven new hue pushes the old one out. A moved object is forgotten where the
-robot sees bare table (``vacancy`` inhibits memory there for every hue); at its new place it is
-a novel entry like any other.
+robot sees bare table (``vacancy`` inhibits memory there for every hue, and removes the place
+from the attended place, so an object's bare rim is no contrast); at its new place it is a novel
+entry like any other.
 
 Outputs (ports): ``memory`` (rows, cols, hue), ``contrast`` (rows, cols, hue), ``change``
 (0-D), ``recall`` (rows, cols): places whose remembered hue matches the cue (memory AND cue
@@ -198,6 +199,17 @@ def build_scene_memory(
         "contrast",
         convolve(-p.inhibition_to_contrast, p.hue_sigma_local_inhibition),
     )
+    spread = p.space_sigma_memory_to_contrast
+    connect(
+        "memory",
+        "contrast",
+        Convolution(
+            GaussKernel(
+                -p.memory_to_contrast, sigmas=(spread, spread, p.hue_sigma_memory_to_contrast)
+            ),
+            border=BORDERS,
+        ),
+    )
     connect(
         "inhibition", "memory", convolve(-p.inhibition_to_memory, p.hue_sigma_memory_inhibition)
     )
@@ -223,6 +235,7 @@ def build_scene_memory(
     # -- vacancy: bare table seen at a place -> memory off there, every hue
     field("vacancy", plane, p.vacancy_tau, p.gate_noise)
     connect("vacancy", "memory", ridge_over_hue, StaticGain(-p.vacancy_inhibition))
+    connect("vacancy", "place", StaticGain(-p.vacancy_to_place))
 
     # -- recall: memory AND cue hue, summed over hue onto the plane
     field("match", space_hue, p.recall_tau, 0.0, border=BORDERS)
