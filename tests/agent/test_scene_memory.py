@@ -316,3 +316,39 @@ def test_in_the_world_a_recoloured_object_is_a_change_and_memory_follows(fast_ba
     for name in ("red_cube", "blue_sphere"):
         assert scripted.remembers(truth[name][1], truth[name][0])
     world.close()
+
+
+def look_at_table(world, scripted: Scripted, xy, duration: float = 400.0) -> None:
+    """Scripted gaze at a table point without attending anything: only the vacancy input."""
+    from intentio.agent.io import encode_observation
+    from intentio.world import pan_tilt_towards
+    from intentio.world.assets import CAMERA_MAST
+
+    world.command(camera=pan_tilt_towards((*xy, 0.0), CAMERA_MAST))
+    world.step(1200.0)
+    features = encode_observation(world.observe(), n_hue=N_HUE)
+    scripted.set("empty", vacancy_evidence(features.table_xy, features.saliency, GRID))
+    scripted.arch.run(duration=duration)
+    scripted.set("empty", 0.0)
+    scripted.arch.run(duration=400.0)
+
+
+def test_in_the_world_a_moved_object_is_remembered_at_its_new_place_only(fast_backend):
+    from intentio.world import World, parse_scene_text
+
+    world = World(parse_scene_text(WORLD_SCENE))
+    scripted = Scripted(fast_backend)
+    truth = {s.name: (s.color, s.position[:2]) for s in world.ground_truth()}
+    for name in truth:
+        fixate(world, scripted, name)
+    old, new = truth["blue_sphere"][1], np.array([-0.15, 0.12])
+    world.move_object("blue_sphere", new)
+    world.step(300.0)
+    assert fixate(world, scripted, "blue_sphere")["change"] > 0  # a new entry at the new place
+    assert scripted.remembers(old, "blue")  # not looked at the old place yet
+    look_at_table(world, scripted, old)  # bare table where the sphere was
+    assert scripted.hue_at(old) is None
+    assert scripted.remembers(new, "blue")
+    for name in ("red_cube", "green_cylinder"):  # in view while looking, but not bare
+        assert scripted.remembers(truth[name][1], truth[name][0]), name
+    world.close()
