@@ -315,6 +315,10 @@ def test_in_the_world_a_recoloured_object_is_a_change_and_memory_follows(fast_ba
     assert seen["contrast"] < 0 and seen["change"] < 0
     for name in ("red_cube", "blue_sphere"):
         assert scripted.remembers(truth[name][1], truth[name][0])
+    scripted.set("cue_hue", hue_peak("magenta"))  # recall follows the change
+    scripted.arch.run(duration=300.0)
+    x, y = scripted.memory.memory_grid.centroid(scripted.field("recall").output)
+    assert np.hypot(x - truth["green_cylinder"][1][0], y - truth["green_cylinder"][1][1]) <= CELL
     world.close()
 
 

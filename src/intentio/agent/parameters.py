@@ -211,7 +211,7 @@ class SceneMemoryParameters:
     vacancy_to_place: float = 8.0
     # -- recall: cue hue AND memory (3-D, no interaction) -> place of a remembered match (2-D)
     recall_tau: float = 20.0
-    recall_gain: float = 3.5  # -5 + 3.5 + 3.5 = +2 with both, -1.5 with one
+    recall_gain: float = 4.0  # -5 + 4 + 4 = +3 with both, -1 with one; a weak cue still passes
     recall_place_gain: float = 6.0  # summed over hue into the 2-D recall field
     recall_noise: float = 0.05
 
