@@ -4,8 +4,10 @@ Three (rows, cols, hue) fields on a coarse table grid form the three-layer chang
 Johnson et al. (2009): the contrast field CF (``contrast``) is driven by the attended object,
 the shared inhibitory layer (``inhibition``) is driven by CF and by working memory, and working
 memory (``memory``) holds one self-sustained peak per remembered object. Where memory already
-holds the attended hue, the inhibitory layer keeps CF below threshold; a novel entry (a new
-object, or a known place with a new hue) makes a CF peak, which writes memory.
+holds the attended hue, the inhibitory layer and memory's own inhibition of CF (which reaches
+the neighbouring places too, so an object seen again from another angle is familiar) keep CF
+below threshold; a novel entry (a new object, or a known place with a new hue) makes a CF peak,
+which writes memory.
 
 Inputs (ports):
 
@@ -22,8 +24,8 @@ Updates beyond the preset (MODEL.md 5.3): the ``change`` node detects a CF peak;
 the attended place (``erase``) inhibits memory at that place for every hue, so a recoloured
 object's old hue decays while CF drives the new one. Memory also holds one hue per place (its
 output summed over hue inhibits every hue there, as ``wm_c`` of Schneegans et al. 2016), so the
-CF-driven new hue pushes the old one out. A moved object is forgotten where the
-robot sees bare table (``vacancy`` inhibits memory there for every hue, and removes the place
+CF-driven new hue pushes the old one out. A moved object is forgotten where the robot sees bare
+table (``vacancy`` inhibits memory there for every hue, and removes the place
 from the attended place, so an object's bare rim is no contrast); at its new place it is a novel
 entry like any other.
 
@@ -119,6 +121,139 @@ def vacancy_evidence(
     return np.where(total > 0.25, table / np.maximum(total, 1e-12), 0.0)
 
 
+@dataclass(frozen=True)
+class _Builder:
+    """What the parts of the builder share: where to add, the sizes and the parameters."""
+
+    arch: Architecture
+    prefix: str
+    p: SceneMemoryParameters
+    plane: tuple[int, int]
+    n_h: int
+
+    @property
+    def space_hue(self) -> tuple[int, int, int]:
+        return (*self.plane, self.n_h)
+
+    def field(self, name, sizes, tau, noise, kernels=(), resting_level=None, border="zero"):
+        level = self.p.resting_level if resting_level is None else resting_level
+        self.arch.add(
+            NeuralField(
+                self.prefix + name,
+                sizes=sizes,
+                tau=tau,
+                resting_level=level,
+                sigmoid=ExpSigmoid(beta=self.p.beta),
+                lateral_kernels=kernels,
+                input_noise_gain=noise,
+                border=border,
+            )
+        )
+
+    def connect(self, source: str, target: str, *couplings) -> None:
+        self.arch.connect(self.prefix + source, self.prefix + target, *couplings)
+
+    def ridge_over_hue(self) -> Projection:
+        return Projection((0, 1), self.space_hue)
+
+    def ridge_over_space(self) -> Projection:
+        return Projection((2,), self.space_hue)
+
+    def over_hue(self, amplitude: float, sigma: float, space_sigma: float = 0.0) -> Convolution:
+        """A convolution along hue (and, with ``space_sigma``, across places)."""
+        sigmas = (space_sigma, space_sigma, sigma)
+        return Convolution(GaussKernel(amplitude, sigmas=sigmas), border=BORDERS)
+
+
+def _add_gates(b: _Builder) -> None:
+    """The attended place and hue, each only while attending."""
+    p = b.p
+    b.field("attending", (), p.gate_tau, p.gate_noise)
+    b.field("place", b.plane, p.gate_tau, p.gate_noise)
+    b.field("hue", (b.n_h,), p.gate_tau, p.gate_noise, border="cyclic")
+    b.connect("attending", "place", Projection((), b.plane), StaticGain(p.gate_gain))
+    b.connect("attending", "hue", Projection((), (b.n_h,)), StaticGain(p.gate_gain))
+
+
+def _add_layers(b: _Builder) -> None:
+    """CF, the shared inhibitory layer and WM (MODEL.md 5.1), fed by the intersecting ridges."""
+    p = b.p
+    b.field(
+        "contrast",
+        b.space_hue,
+        p.tau_contrast,
+        p.noise_contrast,
+        GaussKernel(p.contrast_excitation, sigmas=(0.0, 0.0, p.hue_sigma_contrast)),
+        resting_level=p.resting_level - p.stimulus,  # one ridge alone: rest; both: stimulus
+        border=BORDERS,
+    )
+    b.field("inhibition", b.space_hue, p.tau_inhibition, p.noise_inhibition, border=BORDERS)
+    b.field(
+        "memory",
+        b.space_hue,
+        p.tau_memory,
+        p.noise_memory,
+        GaussKernel(p.memory_excitation, sigmas=(0.0, 0.0, p.hue_sigma_contrast)),
+        border=BORDERS,
+    )
+    for target, gain in (("contrast", p.stimulus), ("memory", p.stimulus * p.memory_input)):
+        b.connect("place", target, b.ridge_over_hue(), StaticGain(gain))
+        b.connect("hue", target, b.ridge_over_space(), StaticGain(gain))
+    b.connect(
+        "contrast", "inhibition", b.over_hue(p.contrast_to_inhibition, p.hue_sigma_excitation)
+    )
+    b.connect("contrast", "memory", b.over_hue(p.contrast_to_memory, p.hue_sigma_excitation))
+    b.connect(
+        "inhibition",
+        "contrast",
+        b.over_hue(-p.inhibition_to_contrast, p.hue_sigma_local_inhibition),
+    )
+    b.connect(
+        "inhibition", "memory", b.over_hue(-p.inhibition_to_memory, p.hue_sigma_memory_inhibition)
+    )
+    b.connect("memory", "inhibition", b.over_hue(p.memory_to_inhibition, p.hue_sigma_excitation))
+    b.connect(
+        "memory",
+        "contrast",
+        b.over_hue(
+            -p.memory_to_contrast,
+            p.hue_sigma_memory_to_contrast,
+            space_sigma=p.space_sigma_memory_to_contrast,
+        ),
+    )
+    b.connect(  # one hue per place
+        "memory",
+        "memory",
+        Projection((0, 1, None), b.plane),
+        b.ridge_over_hue(),
+        StaticGain(-p.hue_competition),
+    )
+
+
+def _add_updates(b: _Builder) -> None:
+    """Change node and erase (a recoloured object), vacancy (a moved object's old place)."""
+    p = b.p
+    b.field("change", (), p.change_tau, p.gate_noise)
+    everywhere = Projection((None, None, None), (), "max")
+    b.connect("contrast", "change", everywhere, StaticGain(p.change_gain))
+    b.field("erase", b.plane, p.gate_tau, p.gate_noise)
+    b.connect("change", "erase", Projection((), b.plane), StaticGain(p.gate_gain))
+    b.connect("place", "erase", StaticGain(p.gate_gain))
+    b.connect("erase", "memory", b.ridge_over_hue(), StaticGain(-p.erase_inhibition))
+    b.field("vacancy", b.plane, p.vacancy_tau, p.gate_noise)
+    b.connect("vacancy", "memory", b.ridge_over_hue(), StaticGain(-p.vacancy_inhibition))
+    b.connect("vacancy", "place", StaticGain(-p.vacancy_to_place))
+
+
+def _add_recall(b: _Builder) -> None:
+    """Memory AND cue hue (``match``), summed over hue onto the plane (``recall``)."""
+    p = b.p
+    b.field("match", b.space_hue, p.recall_tau, 0.0, border=BORDERS)
+    b.connect("memory", "match", StaticGain(p.recall_gain))
+    b.field("recall", b.plane, p.recall_tau, p.recall_noise)
+    b.connect("match", "recall", Projection((0, 1, None), b.plane), StaticGain(p.recall_place_gain))
+
+
 def build_scene_memory(
     arch: Architecture,
     params: SceneMemoryParameters | None,
@@ -126,146 +261,39 @@ def build_scene_memory(
     n_hue: int,
     prefix: str = "scene_memory.",
 ) -> SceneMemory:
-    """Add the scene memory under ``prefix``; return its ports (see the module docstring)."""
+    """Add the scene memory under ``prefix``; return its ports (see the module docstring).
+
+    ``grid`` is the shared 1 cm table grid of the location ports, ``n_hue`` the hue sampling of
+    perception's hue ports; the fields live on a coarser grid and hue (``params``)."""
     p = params or SceneMemoryParameters()
     coarse = memory_grid_for(grid, p.resolution)
-    n_h = p.hue_samples
-    plane = coarse.shape
-    space_hue = (*plane, n_h)
-    sigmoid = ExpSigmoid(beta=p.beta)
-    hue_map = WeightMatrix(cyclic_resample(n_hue, n_h))
-
-    def field(name, sizes, tau, noise, kernels=(), resting_level=p.resting_level, border="zero"):
-        return arch.add(
-            NeuralField(
-                prefix + name,
-                sizes=sizes,
-                tau=tau,
-                resting_level=resting_level,
-                sigmoid=sigmoid,
-                lateral_kernels=kernels,
-                input_noise_gain=noise,
-                border=border,
-            )
-        )
-
-    def hue_kernel(amplitude, sigma):
-        return GaussKernel(amplitude, sigmas=(0.0, 0.0, sigma))
-
-    def connect(source, target, *couplings):
-        arch.connect(prefix + source, prefix + target, *couplings)
-
-    ridge_over_hue = Projection((0, 1), space_hue)
-    ridge_over_space = Projection((2,), space_hue)
-
-    # -- gates: the attended place and hue, each only while attending
-    field("attending", (), p.gate_tau, p.gate_noise)
-    field("place", plane, p.gate_tau, p.gate_noise)
-    field("hue", (n_h,), p.gate_tau, p.gate_noise, border="cyclic")
+    b = _Builder(arch, prefix, p, coarse.shape, p.hue_samples)
+    for part in (_add_gates, _add_layers, _add_updates, _add_recall):
+        part(b)
+    hue_map = WeightMatrix(cyclic_resample(n_hue, b.n_h))
     gate = StaticGain(p.gate_gain)
-    connect("attending", "place", Projection((), plane), gate)
-    connect("attending", "hue", Projection((), (n_h,)), gate)
-
-    # -- the three layers
-    field(
-        "contrast",
-        space_hue,
-        p.tau_contrast,
-        p.noise_contrast,
-        hue_kernel(p.contrast_excitation, p.hue_sigma_contrast),
-        resting_level=p.resting_level - p.stimulus,  # one ridge alone: rest; both: stimulus
-        border=BORDERS,
-    )
-    field("inhibition", space_hue, p.tau_inhibition, p.noise_inhibition, border=BORDERS)
-    field(
-        "memory",
-        space_hue,
-        p.tau_memory,
-        p.noise_memory,
-        hue_kernel(p.memory_excitation, p.hue_sigma_contrast),
-        border=BORDERS,
-    )
-    for target, gain in (("contrast", p.stimulus), ("memory", p.stimulus * p.memory_input)):
-        connect("place", target, ridge_over_hue, StaticGain(gain))
-        connect("hue", target, ridge_over_space, StaticGain(gain))
-
-    def convolve(amplitude, sigma):
-        return Convolution(hue_kernel(amplitude, sigma), border=BORDERS)
-
-    connect("contrast", "inhibition", convolve(p.contrast_to_inhibition, p.hue_sigma_excitation))
-    connect("contrast", "memory", convolve(p.contrast_to_memory, p.hue_sigma_excitation))
-    connect(
-        "inhibition",
-        "contrast",
-        convolve(-p.inhibition_to_contrast, p.hue_sigma_local_inhibition),
-    )
-    spread = p.space_sigma_memory_to_contrast
-    connect(
-        "memory",
-        "contrast",
-        Convolution(
-            GaussKernel(
-                -p.memory_to_contrast, sigmas=(spread, spread, p.hue_sigma_memory_to_contrast)
-            ),
-            border=BORDERS,
-        ),
-    )
-    connect(
-        "inhibition", "memory", convolve(-p.inhibition_to_memory, p.hue_sigma_memory_inhibition)
-    )
-    connect("memory", "inhibition", convolve(p.memory_to_inhibition, p.hue_sigma_excitation))
-    connect(
-        "memory",
-        "memory",
-        Projection((0, 1, None), plane),
-        ridge_over_hue,
-        StaticGain(-p.hue_competition),
-    )
-
-    # -- change: a CF peak; erase: change AND attended place -> memory off there, every hue
-    field("change", (), p.change_tau, p.gate_noise)
-    connect(
-        "contrast", "change", Projection((None, None, None), (), "max"), StaticGain(p.change_gain)
-    )
-    field("erase", plane, p.gate_tau, p.gate_noise)
-    connect("change", "erase", Projection((), plane), gate)
-    connect("place", "erase", gate)
-    connect("erase", "memory", ridge_over_hue, StaticGain(-p.erase_inhibition))
-
-    # -- vacancy: bare table seen at a place -> memory off there, every hue
-    field("vacancy", plane, p.vacancy_tau, p.gate_noise)
-    connect("vacancy", "memory", ridge_over_hue, StaticGain(-p.vacancy_inhibition))
-    connect("vacancy", "place", StaticGain(-p.vacancy_to_place))
-
-    # -- recall: memory AND cue hue, summed over hue onto the plane
-    field("match", space_hue, p.recall_tau, 0.0, border=BORDERS)
-    connect("memory", "match", StaticGain(p.recall_gain))
-    field("recall", plane, p.recall_tau, p.recall_noise)
-    connect("match", "recall", Projection((0, 1, None), plane), StaticGain(p.recall_place_gain))
-
+    shrink = Resize(coarse.shape, "area")
     inputs = {
         "attended_location": InputPort(
-            prefix + "place", couplings=(Resize(plane, "area"), gate), shape=grid.shape
+            prefix + "place", couplings=(shrink, gate), shape=grid.shape
         ),
         "attended_hue": InputPort(prefix + "hue", couplings=(hue_map, gate), shape=(n_hue,)),
         "attending": InputPort(
             prefix + "attending", couplings=(StaticGain(p.attending_gain),), shape=()
         ),
         "empty": InputPort(
-            prefix + "vacancy",
-            couplings=(Resize(plane, "area"), StaticGain(p.vacancy_gain)),
-            shape=grid.shape,
+            prefix + "vacancy", couplings=(shrink, StaticGain(p.vacancy_gain)), shape=grid.shape
         ),
         "cue_hue": InputPort(
             prefix + "match",
-            couplings=(hue_map, ridge_over_space, StaticGain(p.recall_gain)),
+            couplings=(hue_map, b.ridge_over_space(), StaticGain(p.recall_gain)),
             shape=(n_hue,),
         ),
     }
     outputs = {
-        "memory": OutputPort(prefix + "memory", shape=space_hue),
-        "contrast": OutputPort(prefix + "contrast", shape=space_hue),
+        "memory": OutputPort(prefix + "memory", shape=b.space_hue),
+        "contrast": OutputPort(prefix + "contrast", shape=b.space_hue),
         "change": OutputPort(prefix + "change", shape=()),
-        "recall": OutputPort(prefix + "recall", shape=plane),
+        "recall": OutputPort(prefix + "recall", shape=coarse.shape),
     }
-    return SceneMemory(prefix, grid, coarse, n_h, inputs, outputs)
+    return SceneMemory(prefix, grid, coarse, b.n_h, inputs, outputs)
