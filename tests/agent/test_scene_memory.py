@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from intentio.agent.io.vacancy import vacancy_evidence
 from intentio.agent.parameters import SceneMemoryParameters
 from intentio.agent.ports import InputPort, OutputPort, wire
 from intentio.agent.scene_memory import (
@@ -12,7 +13,6 @@ from intentio.agent.scene_memory import (
     cyclic_resample,
     memory_grid_for,
     recall_on_table_grid,
-    vacancy_evidence,
 )
 from intentio.agent.table_grid import TableGrid
 from intentio.dft import Architecture, ExternalInput, NeuralField

@@ -17,7 +17,8 @@ Inputs (ports):
   ``attending`` (the ``place`` and ``hue`` gates), so only the attended object is written. Their
   ridges intersect in CF and memory.
 - ``empty`` (table grid): evidence of table without an object, the fraction of the place's
-  pixels that show bare table (:func:`vacancy_evidence` computes it from the retinal features).
+  pixels that show bare table (:func:`intentio.agent.io.vacancy.vacancy_evidence` computes it
+  from the retinal features).
 - ``cue_hue`` (n_hue): the searched hue (perception's cue field).
 
 Updates beyond the preset (MODEL.md 5.3): the ``change`` node detects a CF peak; its AND with
@@ -99,26 +100,6 @@ def cyclic_resample(n_in: int, n_out: int) -> np.ndarray:
 def recall_on_table_grid(memory: SceneMemory) -> Resize:
     """The coupling that brings ``recall`` (memory grid) onto the 1 cm table grid."""
     return Resize(memory.grid.shape, "linear")
-
-
-def vacancy_evidence(
-    table_xy: np.ndarray, saliency: np.ndarray, grid: TableGrid, smoothing: float = 1.0
-) -> np.ndarray:
-    """The ``empty`` input: per table-grid sample, the fraction of retinal cells seen there
-    that show bare table (saliency < 0.5), smoothed over ``smoothing`` samples; 0 where
-    nothing is seen. ``table_xy`` (r, c, 2) and ``saliency`` (r, c) are the retinal features."""
-    from scipy.ndimage import gaussian_filter
-
-    xy = np.asarray(table_xy, float).reshape(-1, 2)
-    bare = np.asarray(saliency, float).reshape(-1) < 0.5
-    seen = np.isfinite(xy).all(axis=1)
-    row, col = grid.to_samples(xy[seen, 0], xy[seen, 1])
-    edges = (np.arange(grid.rows + 1) - 0.5, np.arange(grid.cols + 1) - 0.5)
-    total = np.histogram2d(row, col, bins=edges)[0]
-    table = np.histogram2d(row[bare[seen]], col[bare[seen]], bins=edges)[0]
-    total = gaussian_filter(total, smoothing, mode="constant")
-    table = gaussian_filter(table, smoothing, mode="constant")
-    return np.where(total > 0.25, table / np.maximum(total, 1e-12), 0.0)
 
 
 @dataclass(frozen=True)
