@@ -356,3 +356,15 @@ def test_in_the_world_a_moved_object_is_remembered_at_its_new_place_only(fast_ba
     for name in ("red_cube", "green_cylinder"):  # in view while looking, but not bare
         assert scripted.remembers(truth[name][1], truth[name][0]), name
     world.close()
+
+
+def test_the_cheaper_5_cm_grid_memorises_and_detects_a_recolouring(fast_backend):
+    scripted = Scripted(fast_backend, params=SceneMemoryParameters(resolution=0.05))
+    assert scripted.field("memory").shape == (12, 10, 16)
+    for colour, xy in OBJECTS.items():
+        scripted.attend(colour, xy)
+    assert scripted.attend("green", OBJECTS["green"])["change"] < 0
+    assert scripted.attend("purple", OBJECTS["blue"])["change"] > 0
+    assert scripted.remembers(OBJECTS["blue"], "purple")
+    assert scripted.remembers(OBJECTS["red"], "red")
+    assert scripted.remembers(OBJECTS["green"], "green")
