@@ -30,6 +30,9 @@ table (``vacancy`` inhibits memory there for every hue, and removes the place
 from the attended place, so an object's bare rim is no contrast); at its new place it is a novel
 entry like any other.
 
+Timing (measured with scripted inputs, dt 2-10 ms): attending an object for 150 ms writes a new
+entry; rewriting a recoloured one takes 300 ms of attention.
+
 Outputs (ports): ``memory`` (rows, cols, hue), ``contrast`` (rows, cols, hue), ``change``
 (0-D), ``recall`` (rows, cols): places whose remembered hue matches the cue (memory AND cue
 ridge, summed over hue). All are on :attr:`SceneMemory.memory_grid`; couple ``recall`` to a
