@@ -217,6 +217,8 @@ def test_grid_and_hue_mappings():
     assert coarse.shape == (12, 10) and coarse.x_min == GRID.x_min
     with pytest.raises(ValueError, match="does not divide"):
         memory_grid_for(GRID, 0.035)
+    with pytest.raises(ValueError, match="n_hue"):
+        build_scene_memory(Architecture(), None, GRID, 1)
     weights = cyclic_resample(36, 16)
     np.testing.assert_allclose(weights.sum(axis=1), 1.0)
     assert weights[0, 35] > 0 and weights[0, 1] > 0  # cyclic around 0 deg

@@ -250,6 +250,11 @@ def build_scene_memory(
     ``grid`` is the shared 1 cm table grid of the location ports, ``n_hue`` the hue sampling of
     perception's hue ports; the fields live on a coarser grid and hue (``params``)."""
     p = params or SceneMemoryParameters()
+    if n_hue < 2:
+        raise ValueError(
+            f"build_scene_memory: n_hue = {n_hue}; give the number of samples (>= 2) of "
+            "perception's cyclic hue ports"
+        )
     coarse = memory_grid_for(grid, p.resolution)
     b = _Builder(arch, prefix, p, coarse.shape, p.hue_samples)
     for part in (_add_gates, _add_layers, _add_updates, _add_recall):
