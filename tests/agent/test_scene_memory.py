@@ -196,9 +196,12 @@ def test_nothing_is_written_without_attention(fast_backend):
     scripted = Scripted(fast_backend)
     scripted.set("attended_location", disc(0.1, 0.1))
     scripted.set("attended_hue", hue_peak("red"))  # lingering inputs, attention node off
+    scripted.set("cue_hue", hue_peak("red"))  # a cue with nothing remembered
     scripted.arch.run(duration=800.0)
     assert scripted.field("contrast").activation.max() < 0
     assert scripted.field("memory").activation.max() < 0
+    assert float(scripted.field("change").activation) < 0
+    assert scripted.field("recall").activation.max() < 0
 
 
 def test_two_scene_memories_coexist_under_their_prefixes():
