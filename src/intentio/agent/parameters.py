@@ -99,14 +99,18 @@ class IndexMemoryParameters:
     tau: float = 50.0
     noise: float = 0.05  # small: a stored location must not wander over a whole plan (~60 s)
     beta: float = 100.0  # AbsSigmoid steepness, as the concept nodes
-    # Mexican hat within each slice (sigma 0 along the index: slices do not interact). Scanned
-    # on the 1 cm grid: 20 / 15 holds a peak of ~60 samples (4 cm across, an object) for > 3 s
-    # without inputs and without spreading; weaker excitation (12 / 6) lets it decay, weaker
-    # inhibition (20 / 8) lets it spread over the table
-    excitation: float = 20.0
+    # Mexican hat within each slice (sigma 0 along the index: slices do not interact), plus an
+    # inhibition by the slice's own total output, so that a write held on for seconds cannot
+    # spread: with index and gate on, the whole slice sits at -1 and a kernel that is net
+    # excitatory for wide peaks (the first choice, 20 / 15 without the slice term) spread over
+    # the table within 2.4 s. Scanned on the 1 cm grid: 35 / 15 with 0.1 per sample of output
+    # holds a ~60-sample peak (an object, 4 cm across) at its place (< 1 mm) for 3 s after a
+    # write of 0.4 s or of 3 s; with the slice term, 20 / 15 let the peak decay.
+    excitation: float = 35.0
     excitation_sigma: float = 2.0
     inhibition: float = 15.0
     inhibition_sigma: float = 5.0
+    slice_inhibition: float = 0.1  # per unit of output summed over the slice
     # a write is a three-way AND: index (ridge over space) + location (ridge over indices) +
     # gate (homogeneous); 2 each reaches -5 + 6 = +1 only where all three coincide
     write_gain: float = 2.0
@@ -123,6 +127,86 @@ class IndexMemoryParameters:
             raise ValueError(
                 "IndexMemoryParameters: write_gain must make only the AND of all three write "
                 f"inputs supra-threshold (2 x gain < {-self.resting_level} < 3 x gain)"
+            )
+
+
+# -- relations ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RelationParameters:
+    """Spatial relations (MODEL.md 6): templates, the coordinate transform, the location
+    field and the geometry that judges a placement. Times in ms, lengths in metres of the table
+    frame (converted to samples by the table grid), angles in radians, gains in activation
+    units."""
+
+    # -- template geometry (cedar SpatialTemplate: Gaussian over angle and log distance) -----
+    # centre-to-centre distance of a placement beside the reference: 1.5 object widths, so a
+    # banana (footprint radius 6.3 cm) beside a plate (7 cm) still leaves a gap of ~2 cm
+    object_width: float = 0.10
+    preferred_distance: float = 0.15
+    angular_sigma: float = 0.35  # MODEL.md 6.2 simulated check: one peak within ~10 deg
+    # log units: the cone's weight halves at 0.6x and 1.7x the distance; 0.3 was too narrow
+    # for a placement to move past an object lying at the preferred place (no peak formed)
+    radial_sigma: float = 0.45
+    # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
+    # (radius ~5 cm) as strong as the cones' (equal transform peaks)
+    spot_sigma: float = 0.05
+    # offsets covered by the template field (61 x 61 at 1 cm); the cones fall to 0.3 there
+    template_radius: float = 0.30
+    # -- input-driven fields: template (the selected template, what the transform convolves),
+    # reference (the recalled reference location) and occupancy --------------------------------
+    input_tau: float = 20.0
+    template_resting_level: float = -5.0
+    template_gain: float = 8.0  # a template's peak reaches -5 + 8 = +3 (logistic 0.95)
+    template_beta: float = 1.0  # logistic steepness: graded, so the best offset stays marked
+    reference_gain: float = 6.0  # a recalled peak (output ~1) reaches -5 + 6 = +1
+    # -- location field: selective, one peak (MODEL.md 6.2 check: h -5, kernel 6 sigma 3
+    # samples, global -0.05, tau 50) -----------------------------------------------------
+    resting_level: float = -5.0
+    tau: float = 50.0
+    beta: float = 100.0
+    noise: float = 1.0  # breaks the symmetry of next_to's ring
+    excitation: float = 6.0
+    excitation_sigma: float = 0.03  # m (3 samples of the 1 cm grid)
+    global_inhibition: float = -0.05
+    # the transform's peak for a recalled reference peak of `reference_radius`: below threshold
+    # alone; the Place boost (3.5) lifts it to +3 so only an intended placement forms a peak
+    transform_amplitude: float = 4.5
+    reference_radius: float = 0.05  # a recalled index-memory peak: ~90 output samples (measured)
+    boost_gain: float = 3.5
+    # occupied places (input-driven field): an object's footprint (output ~1) reaches
+    # -5 + 6 = +1, the reference's own footprint is cancelled by its recalled location (-6);
+    # the output, blurred so the placed object's centre keeps its radius away, inhibits
+    occupancy_gain: float = 6.0
+    occupancy_inhibition: float = 12.0
+    occupancy_sigma: float = 0.025
+    # -- CoS node: on while the location field holds a peak --------------------------------
+    # slow: the CoS rises ~125 ms after the first peak, when the competition between places
+    # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
+    cos_tau: float = 100.0
+    cos_gain: float = 7.0  # max output of a peak (~1) reaches -5 + 7 = +2; rest (1e-3) cannot
+    # -- evaluation from ground truth (report), not used by the network --------------------
+    angular_tolerance: float = 0.5236  # 30 deg around the relation's axis (MODEL.md 6.3)
+    on_top_tolerance: float = 0.03  # target centre this close to the reference's centre
+
+    def __post_init__(self) -> None:
+        if not 0 < self.object_width <= self.preferred_distance <= 2 * self.object_width:
+            raise ValueError(
+                "RelationParameters: preferred_distance must lie between one and two "
+                f"object widths ({self.object_width} .. {2 * self.object_width} m), got "
+                f"{self.preferred_distance}"
+            )
+        if self.template_radius <= self.preferred_distance:
+            raise ValueError(
+                "RelationParameters: template_radius must exceed preferred_distance "
+                f"({self.template_radius} <= {self.preferred_distance}); the templates "
+                "would be cut off before their preferred distance"
+            )
+        peak = self.resting_level + self.transform_amplitude
+        if peak >= 0 or peak + self.boost_gain <= 0:
+            raise ValueError(
+                "RelationParameters: the transform alone must stay below threshold and reach "
+                f"it with the boost (resting {self.resting_level}, transform "
+                f"{self.transform_amplitude}, boost {self.boost_gain})"
             )
 
 

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
+from typing import NoReturn
 
 from pydantic import ValidationError
 
-from ..yamlfile import YamlError, parse_yaml
+from ..yamlfile import YamlError, parse_yaml, read_text_file
 from .models import ActionSpec, ObjectSpec, Plan, RawPlan
 from .vocabulary import ACTIONS, COLOURS, PLACE_ON_OBJECT, RELATIONS, SHAPES
 
@@ -43,6 +43,9 @@ def parse_plan_text(
         raise PlanError(
             source, None, "plan", "the file is empty; a plan needs 'objects' and 'actions'"
         )
+    actions = data.get("actions") if isinstance(data, dict) else None
+    if isinstance(actions, dict) and len(actions) > max_actions:  # before building models
+        _too_many_actions(source, lines, len(actions), max_actions)
     try:
         raw = RawPlan.model_validate(data)
     except ValidationError as exc:
@@ -58,10 +61,10 @@ def parse_plan_text(
         elif error["type"] == "missing":
             message = f"'{loc[-1]}' is required"
         raise PlanError(source, lines(*loc), key, message) from None
-    return _resolve(raw, source, lines, max_actions, max_objects)
+    return _resolve(raw, source, lines, max_objects)
 
 
-def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: int) -> Plan:
+def _resolve(raw: RawPlan, source: str, lines, max_objects: int) -> Plan:
     objects: dict[str, ObjectSpec] = {}
     for name, concepts in raw.objects.items():
         colours = [c for c in concepts if c in COLOURS]
@@ -171,15 +174,6 @@ def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: in
             )
         actions[name] = ActionSpec(name, a.action, a.target, reference, tuple(a.after))
     _check_cycles(actions, source, lines)
-    if len(actions) > max_actions:
-        raise PlanError(
-            source,
-            lines("actions"),
-            "actions",
-            f"the plan has {len(actions)} actions but the conceptual structure "
-            f"holds {max_actions}; raise it with --max-actions {len(actions)} "
-            f"(Python: ConceptParameters(max_actions={len(actions)}))",
-        )
     if len(objects) > max_objects:
         raise PlanError(
             source,
@@ -195,13 +189,32 @@ def _resolve(raw: RawPlan, source: str, lines, max_actions: int, max_objects: in
     return Plan(objects, actions, source)
 
 
-def _check_cycles(actions: dict[str, ActionSpec], source: str, lines) -> None:
-    state: dict[str, int] = {}  # 1 = on the current path, 2 = finished
+def _too_many_actions(source: str, lines, count: int, max_actions: int) -> NoReturn:
+    raise PlanError(
+        source,
+        lines("actions"),
+        "actions",
+        f"the plan has {count} actions but the conceptual structure "
+        f"holds {max_actions}; raise it with --max-actions {count} "
+        f"(Python: ConceptParameters(max_actions={count}))",
+    )
 
-    def visit(name: str, path: list[str]) -> None:
-        state[name] = 1
-        for p in actions[name].after:
-            if state.get(p) == 1:
+
+def _check_cycles(actions: dict[str, ActionSpec], source: str, lines) -> None:
+    """Refuse a cycle of 'after' relations (iteratively: a chain of thousands of actions must
+    not exhaust Python's recursion limit)."""
+    state: dict[str, int] = {}  # 1 = on the current path, 2 = finished
+    for root in actions:
+        if root in state:
+            continue
+        state[root] = 1
+        path, pending = [root], [iter(actions[root].after)]
+        while pending:
+            p = next(pending[-1], None)
+            if p is None:
+                state[path.pop()] = 2
+                pending.pop()
+            elif state.get(p) == 1:
                 cycle = path[path.index(p) :] + [p]
                 raise PlanError(
                     source,
@@ -211,13 +224,10 @@ def _check_cycles(actions: dict[str, ActionSpec], source: str, lines) -> None:
                     + " -> ".join(reversed(cycle))
                     + "; a plan must be acyclic",
                 )
-            if state.get(p) is None:
-                visit(p, [*path, p])
-        state[name] = 2
-
-    for name in actions:
-        if name not in state:
-            visit(name, [name])
+            elif p not in state:
+                state[p] = 1
+                path.append(p)
+                pending.append(iter(actions[p].after))
 
 
 def load_plan(
@@ -226,9 +236,8 @@ def load_plan(
     max_objects: int = DEFAULT_MAX_OBJECTS,
 ) -> Plan:
     """Read and validate a plan file."""
-    path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise PlanError(str(path), None, "file", f"cannot read it ({exc.strerror})") from None
+        text = read_text_file(path)
+    except YamlError as exc:
+        raise PlanError(str(path), exc.line, exc.key, exc.message) from None
     return parse_plan_text(text, str(path), max_actions, max_objects)
