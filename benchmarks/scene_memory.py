@@ -22,7 +22,7 @@ from intentio.dft.numba_stepper import numba_available
 GRID = TableGrid.over_table((0.6, 0.5), 0.01)  # the Figure-1 table, the shared 1 cm grid
 N_HUE = 36
 DT = 5.0
-CONFIGURATIONS = [(0.05, 16), (0.1 / 3, 16), (0.025, 16), (0.1 / 3, 24)]
+CONFIGURATIONS = [(0.05, 24), (0.1 / 3, 16), (0.1 / 3, 24), (0.025, 24)]
 
 
 def scripted_memory(params: SceneMemoryParameters, backend: str) -> tuple[Architecture, int]:

@@ -19,7 +19,7 @@ from intentio.dft import Architecture, ExternalInput, NeuralField
 from intentio.world.palette import COLOURS, hue_degrees
 
 GRID = TableGrid.over_table((0.6, 0.5), resolution=0.01)
-N_HUE = 36  # perception's hue sampling (vision front end default)
+N_HUE = 72  # perception's hue sampling (PerceptionParameters.hue_samples, 5 deg)
 PORTS = {
     "attended_location": GRID.shape,
     "attended_hue": (N_HUE,),
@@ -106,10 +106,10 @@ def disc(x: float, y: float, radius: float = 0.025) -> np.ndarray:
 
 
 def hue_peak(colour: str) -> np.ndarray:
-    """Perception's attended-hue peak (+-15 deg) on its 36-sample cyclic hue axis."""
+    """Perception's attended-hue peak (+-10 deg) on its cyclic hue axis."""
     angles = np.arange(N_HUE) * 360.0 / N_HUE
     distance = np.abs(angles - hue_degrees(colour))
-    return (np.minimum(distance, 360.0 - distance) <= 15.0).astype(float)
+    return (np.minimum(distance, 360.0 - distance) <= 10.0).astype(float)
 
 
 @pytest.fixture
@@ -140,6 +140,18 @@ def test_recoloured_object_changes_memory_at_its_place_only(memorised, recoloure
     assert memorised.remembers(place, colour), memorised.hue_at(place)
     for other in set(OBJECTS) - {recoloured}:
         assert memorised.remembers(OBJECTS[other], other)
+
+
+NEIGHBOURS = list(zip(COLOURS, [*list(COLOURS)[1:], "red"]))  # palette order: hue order
+
+
+@pytest.mark.parametrize("old,new", NEIGHBOURS)
+def test_every_neighbouring_palette_hue_is_a_change(fast_backend, old, new):
+    scripted = Scripted(fast_backend)
+    scripted.attend(old, OBJECTS["red"])
+    assert scripted.attend(old, OBJECTS["red"])["change"] < 0  # familiar
+    assert scripted.attend(new, OBJECTS["red"])["change"] > 0
+    assert scripted.remembers(OBJECTS["red"], new), scripted.hue_at(OBJECTS["red"])
 
 
 def test_unchanged_object_makes_no_contrast_peak_and_no_memory_change(memorised):
@@ -222,7 +234,7 @@ def test_grid_and_hue_mappings():
         memory_grid_for(GRID, 0.035)
     with pytest.raises(ValueError, match="n_hue"):
         build_scene_memory(Architecture(), None, GRID, 1)
-    weights = cyclic_resample(36, 16)
+    weights = cyclic_resample(36, 16)  # any two samplings
     np.testing.assert_allclose(weights.sum(axis=1), 1.0)
     assert weights[0, 35] > 0 and weights[0, 1] > 0  # cyclic around 0 deg
 
@@ -365,7 +377,7 @@ def test_in_the_world_a_moved_object_is_remembered_at_its_new_place_only(fast_ba
 
 def test_the_cheaper_5_cm_grid_memorises_and_detects_a_recolouring(fast_backend):
     scripted = Scripted(fast_backend, params=SceneMemoryParameters(resolution=0.05))
-    assert scripted.field("memory").shape == (12, 10, 16)
+    assert scripted.field("memory").shape == (12, 10, 24)
     for colour, xy in OBJECTS.items():
         scripted.attend(colour, xy)
     assert scripted.attend("green", OBJECTS["green"])["change"] < 0

@@ -221,13 +221,17 @@ class SceneMemoryParameters:
     about 3); gains in activation units; widths in samples (hue samples of 360 / hue_samples
     degrees). Kernels have sigma 0 across space: every table sample is its own 1-D hue field
     with the preset's dynamics, so an object's memory peak does not depend on its size and two
-    objects side by side do not interact; space only enters through the inputs.
+    objects side by side do not interact; space enters through the inputs and through
+    memory's inhibition of CF, which reaches the neighbouring samples.
     """
 
-    # m per sample of the scene-memory grid: 3.3 cm, 18 x 15 on the 0.6 x 0.5 m table (18 k
-    # neurons with 16 hues; 2.5 cm would be 33 k, 5 cm merges neighbouring objects)
+    # m per sample of the scene-memory grid: 3.3 cm, 18 x 15 on the 0.6 x 0.5 m table (27 k
+    # neurons with 24 hues; 2.5 cm would be 48 k; 5 cm (12 k) merges neighbouring objects and
+    # misses orange -> yellow)
     resolution: float = 0.1 / 3
-    hue_samples: int = 16  # 22.5 deg each: the 8 palette hues are >= 24 deg apart
+    # 15 deg each: the palette's neighbours (24-46 deg apart) are 1.6-3 samples apart; with 16
+    # samples orange -> yellow was no change, and blue -> purple failed with a narrow hue peak
+    hue_samples: int = 24
     resting_level: float = -5.0
     beta: float = 4.0  # logistic, the preset's
     # -- gates: the attended place (2-D) and the attended hue (1-D), each the AND of the
@@ -250,8 +254,8 @@ class SceneMemoryParameters:
     memory_input: float = 0.2  # a_w: WM takes a fifth of the stimulus directly
     hue_sigma_contrast: float = 0.7  # the preset's sigma 3 for a stimulus of sigma 3 ...
     hue_sigma_excitation: float = 1.2  # ... 5 ...
-    # ... 10 (scaled: 2.3) narrowed to 1.2, so a hue 2 samples (45 deg) from a remembered one
-    # breaks through CF (blue -> purple is detected)
+    # ... 10 (scaled: 2.3) narrowed to 1.2, so a hue 2 samples (30 deg) from a remembered one
+    # breaks through CF (every pair of neighbouring palette hues is a change)
     hue_sigma_local_inhibition: float = 1.2
     # w -> u (the preset has 0): memory inhibits contrast at its hue in its own and the
     # neighbouring places (as wm_s -> con_s -8 in Schneegans et al. 2016), so seeing an object
@@ -264,9 +268,10 @@ class SceneMemoryParameters:
     hue_sigma_memory_inhibition: float = 4.7  # ... 20, scaled to a hue peak of ~0.7 samples
     contrast_excitation: float = 15.0  # u -> u
     contrast_to_inhibition: float = 10.0  # u -> v
-    # u -> w: a change writes memory (the preset has 20; 25 lets the new hue of a recoloured
-    # object form against the erase and the old peak's inhibition, measured: 20 fails)
-    contrast_to_memory: float = 25.0
+    # u -> w: a change writes memory (the preset has 20; 40 lets the new hue of a recoloured
+    # object form against the erase and the old peak's inhibition; scanned on the palette's
+    # neighbouring hues: 20-30 left red -> orange between the two)
+    contrast_to_memory: float = 40.0
     inhibition_to_contrast: float = 20.0  # v -> u: what memory holds is no contrast
     inhibition_to_memory: float = 35.0  # v -> w
     memory_to_inhibition: float = 12.5  # w -> v
@@ -283,7 +288,9 @@ class SceneMemoryParameters:
     change_gain: float = 12.0
     # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
     # memory at that place for every hue; weaker than CF's drive of the new hue
-    erase_inhibition: float = 7.0  # with hue_competition, 5-8 work (scanned)
+    # scanned with contrast_to_memory 35-40 on every pair of neighbouring palette hues, 5 seeds:
+    # 9-10 work, 5-8 leave a close old hue merged with the new one, 14 erases both
+    erase_inhibition: float = 10.0
     # -- vacancy: table seen without an object at a place (fraction of the place's pixels);
     # -5 + 7 * 0.75 > 0: three quarters of a place must be table to erase it
     vacancy_tau: float = 20.0

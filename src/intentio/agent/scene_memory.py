@@ -91,13 +91,15 @@ def memory_grid_for(grid: TableGrid, resolution: float) -> TableGrid:
 
 def cyclic_resample(n_in: int, n_out: int) -> np.ndarray:
     """``n_out x n_in`` weights from one cyclic hue sampling to another (sample k at
-    k * 360 / n): triangles one output sample wide, normalised to unit row sum."""
-    angle_in = np.arange(n_in) / n_in
-    angle_out = np.arange(n_out) / n_out
-    distance = np.abs(angle_out[:, None] - angle_in[None, :])
-    distance = np.minimum(distance, 1.0 - distance) * max(n_in, n_out)
-    weights = np.clip(1.0 - distance * min(n_in, n_out) / max(n_in, n_out), 0.0, None)
-    return weights / weights.sum(axis=1, keepdims=True)
+    k * 360 / n, covering half a sample either side): each output sample averages the input
+    over its own footprint (area resampling around the circle; rows sum to one)."""
+    half_in, half_out = 180.0 / n_in, 180.0 / n_out
+    centres_in = np.arange(n_in) * 360.0 / n_in
+    centres_out = np.arange(n_out) * 360.0 / n_out
+    distance = np.abs(centres_out[:, None] - centres_in[None, :]) % 360.0
+    distance = np.minimum(distance, 360.0 - distance)
+    overlap = np.minimum(half_in + half_out - distance, 2 * min(half_in, half_out))
+    return np.clip(overlap, 0.0, None) / (2 * half_out)
 
 
 def recall_on_table_grid(memory: SceneMemory) -> Resize:
