@@ -253,9 +253,12 @@ class SceneMemoryParameters:
     stimulus: float = 9.0
     memory_input: float = 0.2  # a_w: WM takes a fifth of the stimulus directly
     hue_sigma_contrast: float = 0.7  # the preset's sigma 3 for a stimulus of sigma 3 ...
-    hue_sigma_excitation: float = 1.2  # ... 5 ...
+    hue_sigma_excitation: float = 1.2  # ... 5 (u -> w) ...
+    # u -> v and w -> v (the preset's 5 too); 0 (pointwise, two fewer 3-D convolutions per
+    # step) passed the scripted scans but lost a recolouring in the world
+    hue_sigma_to_inhibition: float = 1.2
     # ... 10 (scaled: 2.3) narrowed to 1.2, so a hue 2 samples (30 deg) from a remembered one
-    # breaks through CF (every pair of neighbouring palette hues is a change)
+    # breaks through CF (every neighbouring palette hue does)
     hue_sigma_local_inhibition: float = 1.2
     # w -> u (the preset has 0): memory inhibits contrast at its hue in its own and the
     # neighbouring places (as wm_s -> con_s -8 in Schneegans et al. 2016), so seeing an object

@@ -145,8 +145,13 @@ class _Builder:
     def ridge_over_space(self) -> Projection:
         return Projection((2,), self.space_hue)
 
-    def over_hue(self, amplitude: float, sigma: float, space_sigma: float = 0.0) -> Convolution:
-        """A convolution along hue (and, with ``space_sigma``, across places)."""
+    def over_hue(
+        self, amplitude: float, sigma: float, space_sigma: float = 0.0
+    ) -> Convolution | StaticGain:
+        """A convolution along hue (and, with ``space_sigma``, across places); a plain gain for
+        sigma 0 (cheaper: it runs inside the numba interpreter)."""
+        if sigma == 0 and space_sigma == 0:
+            return StaticGain(amplitude)
         sigmas = (space_sigma, space_sigma, sigma)
         return Convolution(GaussKernel(amplitude, sigmas=sigmas), border=BORDERS)
 
@@ -186,7 +191,7 @@ def _add_layers(b: _Builder) -> None:
         b.connect("place", target, b.ridge_over_hue(), StaticGain(gain))
         b.connect("hue", target, b.ridge_over_space(), StaticGain(gain))
     b.connect(
-        "contrast", "inhibition", b.over_hue(p.contrast_to_inhibition, p.hue_sigma_excitation)
+        "contrast", "inhibition", b.over_hue(p.contrast_to_inhibition, p.hue_sigma_to_inhibition)
     )
     b.connect("contrast", "memory", b.over_hue(p.contrast_to_memory, p.hue_sigma_excitation))
     b.connect(
@@ -197,7 +202,7 @@ def _add_layers(b: _Builder) -> None:
     b.connect(
         "inhibition", "memory", b.over_hue(-p.inhibition_to_memory, p.hue_sigma_memory_inhibition)
     )
-    b.connect("memory", "inhibition", b.over_hue(p.memory_to_inhibition, p.hue_sigma_excitation))
+    b.connect("memory", "inhibition", b.over_hue(p.memory_to_inhibition, p.hue_sigma_to_inhibition))
     b.connect(
         "memory",
         "contrast",
