@@ -339,6 +339,33 @@ def test_in_the_world_a_recoloured_object_is_a_change_and_memory_follows(fast_ba
     world.close()
 
 
+OTHER_SCENE = """
+table: {size: [0.6, 0.5]}
+objects:
+  - {shape: banana, color: yellow, position: [0.15, 0.12], yaw: 40}
+  - {shape: donut, color: orange, position: [-0.05, -0.10]}
+  - {shape: plate, color: purple, position: [0.18, -0.14]}
+  - {shape: block, color: cyan, position: [-0.12, 0.12], yaw: 20}
+"""
+
+
+def test_in_the_world_a_recolouring_to_the_neighbouring_hue_is_a_change(fast_backend):
+    from intentio.world import World, parse_scene_text
+
+    world = World(parse_scene_text(OTHER_SCENE))
+    scripted = Scripted(fast_backend)
+    truth = {s.name: (s.color, s.position[:2]) for s in world.ground_truth()}
+    for name in truth:
+        fixate(world, scripted, name)
+    world.recolour_object("orange_donut", "yellow")  # 25 deg of hue
+    assert fixate(world, scripted, "orange_donut")["change"] > 0
+    assert scripted.remembers(truth["orange_donut"][1], "yellow")
+    for name, (colour, xy) in truth.items():
+        if name != "orange_donut":
+            assert scripted.remembers(xy, colour), name
+    world.close()
+
+
 def look_at_table(world, scripted: Scripted, xy, duration: float = 400.0) -> None:
     """Scripted gaze at a table point without attending anything: only the vacancy input."""
     from intentio.agent.io import encode_observation

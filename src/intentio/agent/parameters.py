@@ -290,10 +290,16 @@ class SceneMemoryParameters:
     # brief (memory takes them over and inhibits CF), 7 missed some in the world
     change_gain: float = 12.0
     # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
-    # memory at that place for every hue; weaker than CF's drive of the new hue
-    # scanned with contrast_to_memory 35-40 on every pair of neighbouring palette hues, 5 seeds:
-    # 9-10 work, 5-8 leave a close old hue merged with the new one, 14 erases both
-    erase_inhibition: float = 10.0
+    # memory at that place for every hue, as a pulse (MODEL.md 5.3: transient): erase_done
+    # follows the change node and ends it after ~erase_duration_tau * ln(7 / 2) ~ 100 ms, so the
+    # new hue, driven by CF, forms after the old one is gone even while CF still signals a
+    # change at the object's rim. Scanned on every pair of neighbouring palette hues and on
+    # recolourings in two world layouts: erase 8-10 with tau 60-100 ms work; erase 12 erased
+    # new objects, a persistent (non-pulsed) erase lost a recoloured cyan block
+    erase_inhibition: float = 9.0
+    erase_duration_tau: float = 80.0
+    erase_done_gain: float = 7.0  # -5 + 7 f(change): erase_done rises while a change lasts
+    erase_done_inhibition: float = 10.0  # ... and then holds the erase down (-5 + 8 - 10 < 0)
     # -- vacancy: table seen without an object at a place (fraction of the place's pixels);
     # -5 + 7 * 0.75 > 0: three quarters of a place must be table to erase it
     vacancy_tau: float = 20.0

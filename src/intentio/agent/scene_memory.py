@@ -22,8 +22,9 @@ Inputs (ports):
 - ``cue_hue`` (n_hue): the searched hue (perception's cue field).
 
 Updates beyond the preset (MODEL.md 5.3): the ``change`` node detects a CF peak; its AND with
-the attended place (``erase``) inhibits memory at that place for every hue, so a recoloured
-object's old hue decays while CF drives the new one. Memory also holds one hue per place (its
+the attended place (``erase``) inhibits memory at that place for every hue, as a pulse of about
+100 ms (``erase_done`` follows the change node and ends it), so a recoloured object's old hue
+is gone when the new one, driven by CF, forms. Memory also holds one hue per place (its
 output summed over hue inhibits every hue there, as ``wm_c`` of Schneegans et al. 2016), so the
 CF-driven new hue pushes the old one out. A moved object is forgotten where the robot sees bare
 table (``vacancy`` inhibits memory there for every hue, and removes the place
@@ -230,6 +231,11 @@ def _add_updates(b: _Builder) -> None:
     b.field("erase", b.plane, p.gate_tau, p.gate_noise)
     b.connect("change", "erase", Projection((), b.plane), StaticGain(p.gate_gain))
     b.connect("place", "erase", StaticGain(p.gate_gain))
+    # the erase is a pulse (MODEL.md 5.3: transient): a slower node follows the change node and
+    # ends the erase, so the new hue forms even while a change is still signalled
+    b.field("erase_done", (), p.erase_duration_tau, p.gate_noise)
+    b.connect("change", "erase_done", StaticGain(p.erase_done_gain))
+    b.connect("erase_done", "erase", Projection((), b.plane), StaticGain(-p.erase_done_inhibition))
     b.connect("erase", "memory", b.ridge_over_hue(), StaticGain(-p.erase_inhibition))
     b.field("vacancy", b.plane, p.vacancy_tau, p.gate_noise)
     b.connect("vacancy", "memory", b.ridge_over_hue(), StaticGain(-p.vacancy_inhibition))
