@@ -75,13 +75,16 @@ class Scripted:
 
     def hue_at(self, xy) -> float | None:
         """The remembered hue (degrees, circular mean of the supra-threshold memory) at a table
-        point, or None when nothing is remembered there."""
-        row, col = self.memory.memory_grid.to_samples(*xy)
-        column = self.field("memory").output[int(round(float(row))), int(round(float(col)))]
-        weights = np.where(column > 0.5, column, 0.0)
+        point and its 8 neighbouring places (an object covers several; a curved banana or a
+        donut may leave its centre sample bare), or None when nothing is remembered there."""
+        row, col = (int(round(float(v))) for v in self.memory.memory_grid.to_samples(*xy))
+        rows, cols = self.memory.memory_grid.shape
+        output = self.field("memory").output
+        block = output[max(row - 1, 0) : min(row + 2, rows), max(col - 1, 0) : min(col + 2, cols)]
+        weights = np.where(block > 0.5, block, 0.0).sum(axis=(0, 1))
         if weights.sum() == 0:
             return None
-        angles = np.arange(column.size) * 2 * np.pi / column.size
+        angles = np.arange(weights.size) * 2 * np.pi / weights.size
         mean = np.angle(np.sum(weights * np.exp(1j * angles)))
         return float(np.degrees(mean) % 360.0)
 

@@ -286,9 +286,11 @@ class SceneMemoryParameters:
     # -- change node: peak detector on CF (the maximum of its output, so an object of any size
     # counts), no self-excitation: it follows the contrast peak and ends with it
     change_tau: float = 20.0
-    # -5 + 12 f(u) > 0 once a CF sample is near threshold: contrast peaks of new objects are
-    # brief (memory takes them over and inhibits CF), 7 missed some in the world
-    change_gain: float = 12.0
+    # -5 + 15 f(u) > 0 once a CF sample reaches f > 1/3 (u > -0.2): contrast peaks of new
+    # objects and of near hues are brief and small (memory takes them over and inhibits CF);
+    # 7 missed some in the world, 12 orange -> yellow at dt = 2 ms. Familiar items keep CF
+    # below -4 (f < 1e-7)
+    change_gain: float = 15.0
     # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
     # memory at that place for every hue, as a pulse (MODEL.md 5.3: transient): erase_done
     # follows the change node and ends it after ~erase_duration_tau * ln(7 / 2) ~ 100 ms, so the
