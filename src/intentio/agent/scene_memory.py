@@ -31,8 +31,9 @@ table (``vacancy`` inhibits memory there for every hue, and removes the place
 from the attended place, so an object's bare rim is no contrast); at its new place it is a novel
 entry like any other.
 
-Timing (measured with scripted inputs, dt 2-10 ms): attending an object for 150 ms writes a new
-entry; rewriting a recoloured one takes 300 ms of attention.
+Timing (measured with scripted inputs at dt 5 ms; the tests pass at dt 2, 5 and 10 ms):
+attending an object for 150 ms writes a new entry or rewrites a recoloured one; 100 ms does
+not.
 
 Outputs (ports): ``memory`` (rows, cols, hue), ``contrast`` (rows, cols, hue), ``change``
 (0-D), ``recall`` (rows, cols): places whose remembered hue matches the cue (memory AND cue
