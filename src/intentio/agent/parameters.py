@@ -208,3 +208,125 @@ class VisionParameters:
             raise ValueError("VisionParameters.min_saturation must lie in (0, 1)")
         if self.foreground_height <= 0 or self.top_view_cell <= 0 or self.depth_jump <= 0:
             raise ValueError("VisionParameters: heights, jumps and cells must be > 0")
+
+
+# -- scene memory ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SceneMemoryParameters:
+    """Scene memory (MODEL.md 4.1, 5): space x hue working memory on the table plane with the
+    three-layer change detection of Johnson et al. (2009): contrast field CF (u), shared
+    inhibition (v), working memory WM (w), all (rows, cols, hue) on a coarse table grid.
+
+    Times in ms (the cosivina preset's 20 / 5 steps become 60 / 20 ms, keeping tau_u / tau_v
+    about 3); gains in activation units; widths in samples (hue samples of 360 / hue_samples
+    degrees). Kernels have sigma 0 across space: every table sample is its own 1-D hue field
+    with the preset's dynamics, so an object's memory peak does not depend on its size and two
+    objects side by side do not interact; space enters through the inputs and through
+    memory's inhibition of CF, which reaches the neighbouring samples.
+    """
+
+    # m per sample of the scene-memory grid: 3.3 cm, 18 x 15 on the 0.6 x 0.5 m table (27 k
+    # neurons with 24 hues; 2.5 cm would be 48 k; 5 cm (12 k) merges neighbouring objects and
+    # misses orange -> yellow)
+    resolution: float = 0.1 / 3
+    # 15 deg each: the palette's neighbours (24-46 deg apart) are 1.6-3 samples apart; with 16
+    # samples orange -> yellow was no change, and blue -> purple failed with a narrow hue peak
+    hue_samples: int = 24
+    resting_level: float = -5.0
+    beta: float = 4.0  # logistic, the preset's
+    # -- gates: the attended place (2-D) and the attended hue (1-D), each the AND of the
+    # perception port and the attention node: -5 + 4 + 4 = +3 with both, -1 with one
+    gate_tau: float = 20.0
+    gate_gain: float = 4.0
+    gate_noise: float = 0.05
+    attending_gain: float = 10.0  # the attention detector's output (0..1) into the node: -5 + 10
+    # -- the three layers
+    tau_contrast: float = 60.0
+    tau_inhibition: float = 20.0
+    tau_memory: float = 60.0
+    noise_contrast: float = 0.5  # the preset's 2 / 1 / 2 per sqrt(step) would be ~4x larger
+    noise_inhibition: float = 0.0  # in ms units; little noise keeps stored hues in place
+    noise_memory: float = 0.5
+    # Each ridge (place, hue) brings a stimulus of 9 (the preset's test amplitude 8-10); CF rests
+    # at resting_level - stimulus, so one ridge alone leaves it at rest and only the
+    # intersection (the attended object) is a stimulus
+    stimulus: float = 9.0
+    memory_input: float = 0.2  # a_w: WM takes a fifth of the stimulus directly
+    hue_sigma_contrast: float = 0.7  # the preset's sigma 3 for a stimulus of sigma 3 ...
+    hue_sigma_excitation: float = 1.2  # ... 5 (u -> w) ...
+    # u -> v and w -> v (the preset's 5 too); 0 (pointwise, two fewer 3-D convolutions per
+    # step) passed the scripted scans but lost a recolouring in the world
+    hue_sigma_to_inhibition: float = 1.2
+    # ... 10 (scaled: 2.3) narrowed to 1.2, so a hue 2 samples (30 deg) from a remembered one
+    # breaks through CF (every neighbouring palette hue does)
+    hue_sigma_local_inhibition: float = 1.2
+    # w -> u (the preset has 0): memory inhibits contrast at its hue in its own and the
+    # neighbouring places (as wm_s -> con_s -8 in Schneegans et al. 2016), so seeing an object
+    # again from another angle (its outline falls on other samples) is no change; narrow in hue
+    # so a neighbouring palette hue still is one (measured in the world: without it,
+    # refixations were changes; through v instead, CF's own peaks became too brief)
+    memory_to_contrast: float = 40.0
+    space_sigma_memory_to_contrast: float = 1.0
+    hue_sigma_memory_to_contrast: float = 0.5
+    hue_sigma_memory_inhibition: float = 4.7  # ... 20, scaled to a hue peak of ~0.7 samples
+    contrast_excitation: float = 15.0  # u -> u
+    contrast_to_inhibition: float = 10.0  # u -> v
+    # u -> w: a change writes memory (the preset has 20; 40 lets the new hue of a recoloured
+    # object form against the erase and the old peak's inhibition; scanned on the palette's
+    # neighbouring hues: 20-30 left red -> orange between the two)
+    contrast_to_memory: float = 40.0
+    inhibition_to_contrast: float = 20.0  # v -> u: what memory holds is no contrast
+    inhibition_to_memory: float = 35.0  # v -> w
+    memory_to_inhibition: float = 12.5  # w -> v
+    memory_excitation: float = 25.0  # w -> w: self-sustained
+    # one hue per place (Schneegans et al. 2016's wm_c): memory's output summed over hue at a
+    # place inhibits every hue there, so the new hue of a recoloured object, driven by CF,
+    # pushes out the old one
+    hue_competition: float = 2.5  # scanned: 2-3 work; 4 breaks the peaks themselves
+    # -- change node: peak detector on CF (the maximum of its output, so an object of any size
+    # counts), no self-excitation: it follows the contrast peak and ends with it
+    change_tau: float = 20.0
+    # -5 + 15 f(u) > 0 once a CF sample reaches f > 1/3 (u > -0.2): contrast peaks of new
+    # objects and of near hues are brief and small (memory takes them over and inhibits CF);
+    # 7 missed some in the world, 12 orange -> yellow at dt = 2 ms. Familiar items keep CF
+    # below -4 (f < 1e-7)
+    change_gain: float = 15.0
+    # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
+    # memory at that place for every hue, as a pulse (MODEL.md 5.3: transient): erase_done
+    # follows the change node and ends it after ~erase_duration_tau * ln(7 / 2) ~ 100 ms, so the
+    # new hue, driven by CF, forms after the old one is gone even while CF still signals a
+    # change at the object's rim. Scanned on every pair of neighbouring palette hues and on
+    # recolourings in two world layouts: erase 8-10 with tau 60-100 ms work; erase 12 erased
+    # new objects, a persistent (non-pulsed) erase lost a recoloured cyan block
+    erase_inhibition: float = 9.0
+    erase_duration_tau: float = 80.0
+    erase_done_gain: float = 7.0  # -5 + 7 f(change): erase_done rises while a change lasts
+    erase_done_inhibition: float = 10.0  # ... and then holds the erase down (-5 + 8 - 10 < 0)
+    # -- vacancy: table seen without an object at a place (fraction of the place's pixels);
+    # -5 + 7 * 0.75 > 0: three quarters of a place must be table to erase it
+    vacancy_tau: float = 20.0
+    vacancy_gain: float = 7.0
+    vacancy_inhibition: float = 10.0
+    # ... and takes the place out of the attended place: cells at an object's rim that show
+    # mostly table must not make a contrast peak that memory may not take (measured in the
+    # world: the change node then stayed on and its erase wiped the object itself)
+    vacancy_to_place: float = 8.0
+    # -- recall: cue hue AND memory (3-D, no interaction) -> place of a remembered match (2-D)
+    recall_tau: float = 20.0
+    recall_gain: float = 4.0  # -5 + 4 + 4 = +3 with both, -1 with one; a weak cue still passes
+    recall_place_gain: float = 6.0  # summed over hue into the 2-D recall field
+    recall_noise: float = 0.05
+
+    def __post_init__(self) -> None:
+        if not self.resolution > 0 or self.hue_samples < 4:
+            raise ValueError(
+                "SceneMemoryParameters: resolution must be > 0 m and hue_samples >= 4, got "
+                f"{self.resolution} and {self.hue_samples}"
+            )
+        for name in ("gate_gain", "recall_gain"):
+            gain = getattr(self, name)
+            if not gain < -self.resting_level < 2 * gain:
+                raise ValueError(
+                    f"SceneMemoryParameters: {name} = {gain} must make only the AND of two "
+                    f"inputs supra-threshold ({gain} < {-self.resting_level} < 2 x {gain})"
+                )

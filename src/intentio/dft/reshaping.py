@@ -3,6 +3,7 @@ MatrixPadding, and the entries of ScalarsToVector / VectorToScalars."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -38,12 +39,23 @@ def _nearest_weights(n_in: int, n_out: int) -> np.ndarray:
     return w
 
 
+def _area_weights(n_in: int, n_out: int) -> np.ndarray:
+    """OpenCV's INTER_AREA for shrinking: the mean of the input over each output sample's
+    footprint (fractional overlaps weighted)."""
+    scale = n_in / n_out
+    edges = np.arange(n_out + 1) * scale
+    cells = np.arange(n_in)
+    overlap = np.minimum(cells + 1, edges[1:, None]) - np.maximum(cells, edges[:-1, None])
+    return np.clip(overlap, 0.0, None) / scale
+
+
 class Resize(Coupling):
-    """cedar's Resize: interpolate each dimension onto ``output_sizes`` ('linear' or
-    'nearest', as OpenCV's cv::resize)."""
+    """cedar's Resize: interpolate each dimension onto ``output_sizes`` ('linear', 'nearest'
+    or 'area', as OpenCV's cv::resize). Separable: one small matrix per resized dimension, so a
+    60x50 -> 24x20 resize costs ~0.1 M multiply-adds, not a dense 3000 x 480 matrix."""
 
     parameters = ("output_sizes", "interpolation")
-    METHODS = {"linear": _linear_weights, "nearest": _nearest_weights}
+    METHODS = {"linear": _linear_weights, "nearest": _nearest_weights, "area": _area_weights}
 
     def __init__(self, output_sizes: Sequence[int], interpolation: str = "linear") -> None:
         self.output_sizes = tuple(int(s) for s in output_sizes)
@@ -63,14 +75,23 @@ class Resize(Coupling):
         return self.output_sizes
 
     def build(self, input_shape, architecture, dtype):
-        self.output_shape(input_shape)
+        output_shape = self.output_shape(input_shape)
         make = self.METHODS[self.interpolation]
-        matrices = [make(n, m).astype(dtype) for n, m in zip(input_shape, self.output_sizes)]
+        # one matmul per resized axis, (out, n) @ (pre, n, post), into buffers made once
+        steps = []
+        shape = tuple(input_shape)
+        for axis, (n_in, n_out) in enumerate(zip(input_shape, output_shape)):
+            if n_in == n_out:
+                continue
+            pre, post = math.prod(shape[:axis]), math.prod(shape[axis + 1 :])
+            shape = (*shape[:axis], n_out, *shape[axis + 1 :])
+            matrix = np.ascontiguousarray(make(n_in, n_out), dtype=dtype)
+            steps.append((matrix, (pre, n_in, post), np.empty((pre, n_out, post), dtype=dtype)))
 
         def apply(x):
-            for axis, w in enumerate(matrices):
-                x = np.moveaxis(np.tensordot(w, x, axes=([1], [axis])), 0, axis)
-            return x
+            for matrix, view, buffer in steps:
+                x = np.matmul(matrix, x.reshape(view), out=buffer)
+            return x.reshape(output_shape)
 
         return apply
 
