@@ -7,11 +7,11 @@ import math
 
 import numpy as np
 import pytest
-from conftest import HAVE_NUMBA
 from scipy import stats
 
 from intentio.dft import Architecture, NeuralField
 from intentio.dft.noise import TAIL, NormalStream
+from intentio.dft.numba_stepper import numba_available
 
 N = 1_000_000
 
@@ -22,7 +22,7 @@ def samples() -> np.ndarray:
 
 
 def test_numpy_and_numba_give_the_same_stream_in_any_blocks():
-    if not HAVE_NUMBA:
+    if not numba_available():
         pytest.skip("numba is not installed")
     whole = NormalStream(7).fill(np.empty(300_000))
     by_numpy = NormalStream(7, use_numba=False).fill(np.empty(300_000))

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from intentio.dft import Architecture, ExternalInput, NeuralField, Resize, ShapeMismatchError
-from intentio.dft.couplings import resize_matrix
 from intentio.dft.errors import ParameterError
+from intentio.dft.reshaping import _area_weights
 
 
 def arrives(value: np.ndarray, target_shape, coupling) -> np.ndarray:
@@ -37,7 +37,7 @@ def test_linear_resize_interpolates_between_sample_centres():
 
 
 def test_area_rows_sum_to_one_for_fractional_scales():
-    matrix = resize_matrix(50, 20, "area")
+    matrix = _area_weights(50, 20)
     np.testing.assert_allclose(matrix.sum(axis=1), 1.0, atol=1e-12)
     np.testing.assert_allclose(matrix.sum(axis=0), 20 / 50, atol=1e-12)
 
@@ -45,5 +45,5 @@ def test_area_rows_sum_to_one_for_fractional_scales():
 def test_bad_resize_arguments_are_named():
     with pytest.raises(ParameterError, match="interpolation"):
         Resize((3,), "cubic")
-    with pytest.raises(ShapeMismatchError, match="one size per input dimension"):
+    with pytest.raises(ShapeMismatchError, match="one size per dimension"):
         Resize((3, 3)).output_shape((4,))
