@@ -9,12 +9,16 @@ agent used.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from intentio.dft import Recording
 
 from .events import EventLog
+
+if TYPE_CHECKING:  # the report draws them; the agent layer does not import viz at run time
+    from intentio.viz.timeline import TimelineRows
 
 
 @dataclass
@@ -81,6 +85,9 @@ class RunResult:
     version: str = ""
     backend: str = ""
     frames: list[np.ndarray] = field(default_factory=list)  # video frames (only with --video)
+    # rows of the timeline figure (TimelineRows.from_structure(structure)); None: derived from
+    # the plan with the default concept vocabulary
+    timeline_rows: TimelineRows | None = None
 
     @property
     def real_time_factor(self) -> float:

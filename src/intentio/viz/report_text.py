@@ -1,0 +1,141 @@
+"""``report.md``: the run report for a person (the same facts as ``report.json``, with the
+plan's phrases, the reasons of the judgement, where the time went and the figures inline)."""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+
+from intentio.agent.evaluation import Evaluation
+from intentio.agent.run_result import RunResult
+from intentio.plans import Plan
+
+from .snapshots import VIEW
+
+FIGURES = (
+    ("figures/timeline.png", "Timeline (Figure 3 style)",
+     "Activation of the plan's nodes in the action concepts (AC), the action→target (AT) and "
+     "action→reference (AR) bindings, the object concepts (OC) and the order (DR) over time; "
+     "shaded: the intervals of the actions."),
+    ("figures/snapshots.png", "Snapshots (Figure 4 style)",
+     "Per key moment: the robot's camera image with the fixation (+), the priority map, the "
+     f"index memory (max over objects, peaks labelled) and the arm target; fields {VIEW}."),
+    ("figures/overview.png", "Final overview",
+     "The overview camera at the end and the final object positions (ground truth)."),
+)  # fmt: skip
+
+
+def _seconds(ms: float | None) -> str:
+    return "—" if ms is None else f"{ms / 1000:.2f}"
+
+
+def _status(result: RunResult) -> str:
+    if result.success:
+        return "SUCCESS"
+    if result.interrupted:
+        return "INTERRUPTED (Ctrl-C): no success"
+    if result.stall is not None:
+        return "STALLED: no success"
+    return "NO SUCCESS"
+
+
+def _stall_lines(result: RunResult) -> list[str]:
+    s = result.stall
+    if s is None:
+        return []
+    lines = [
+        "## Where it stalled",
+        "",
+        f"At t = {s.time_ms / 1000:.2f} s the plan had made no progress: action "
+        f"**{s.action or 'none'}**, stage **{s.stage}**, behaviour **{s.behaviour}**.",
+        "",
+    ]
+    if s.message:
+        lines += [s.message, ""]
+    if s.fields:
+        lines += ["| field | max activation |", "|---|---:|"]
+        lines += [f"| {name} | {value:.2f} |" for name, value in s.fields.items()]
+        lines.append("")
+    return lines
+
+
+def _timing_lines(result: RunResult) -> list[str]:
+    if not result.timing_s:
+        return []
+    total = sum(result.timing_s.values()) or 1.0
+    lines = ["## Where the time went", "", "| part | wall time (s) | share |", "|---|---:|---:|"]
+    for part, seconds in sorted(result.timing_s.items(), key=lambda kv: -kv[1]):
+        lines.append(f"| {part} | {seconds:.2f} | {100 * seconds / total:.0f} % |")
+    return lines + [""]
+
+
+def report_markdown(
+    result: RunResult,
+    plan: Plan,
+    evaluation: Evaluation,
+    displaced: dict[str, float],
+    present: list[str],
+    notes: list[str],
+) -> str:
+    """The text of ``report.md``; ``present`` lists the files written, ``notes`` what was not
+    (and why)."""
+    lines = [
+        f"# Run of {Path(result.plan_path).name} on {Path(result.scene_path).name}: "
+        f"{_status(result)}",
+        "",
+        f"- plan: `{result.plan_path}`, scene: `{result.scene_path}`, seed {result.seed}",
+        f"- simulated {result.sim_time_ms / 1000:.2f} s in {result.wall_time_s:.1f} s wall time "
+        f"(real-time factor {result.real_time_factor:.2f}), backend {result.backend or '?'}, "
+        f"intentio {result.version or '?'}",
+        f"- order: {' → '.join(result.order) or 'no action completed'}"
+        f" ({'allowed' if evaluation.order_allowed else 'not an order the plan allows'})",
+        f"- plan complete: {'yes' if result.complete else 'no'}",
+    ]
+    if result.interrupted:
+        lines.append("- the run was interrupted (Ctrl-C); this is what it had done so far")
+    lines += [
+        "",
+        "## Actions",
+        "",
+        "| action | phrase | after | start (s) | end (s) | satisfied | judgement |",
+        "|---|---|---|---:|---:|:---:|---|",
+    ]
+    for name in plan.actions:
+        record = result.actions.get(name)
+        verdict = evaluation.verdicts.get(name)
+        after = ", ".join(plan.predecessors(name)) or "start"
+        start, end = (record.start_ms, record.end_ms) if record else (None, None)
+        satisfied = "yes" if record and record.satisfied else "no"
+        lines.append(
+            f"| {name} | {plan.phrase(name)} | {after} | {_seconds(start)} | {_seconds(end)} "
+            f"| {satisfied} | {verdict.reason if verdict else ''} |"
+        )
+    lines.append("")
+    if evaluation.problems:
+        lines += ["Plan objects not found in the scene:", ""]
+        lines += [f"- {p}" for p in evaluation.problems] + [""]
+    lines += _stall_lines(result)
+    lines += ["## Objects at the end (ground truth, for evaluation only)", ""]
+    lines += ["| object | x (m) | y (m) | z (m) |", "|---|---:|---:|---:|"]
+    for name, (x, y, z) in result.objects.items():
+        lines.append(f"| {name} | {x:.3f} | {y:.3f} | {z:.3f} |")
+    lines.append("")
+    if displaced:
+        moved = ", ".join(f"{n} ({100 * d:.1f} cm)" for n, d in displaced.items())
+        lines += [f"Objects no action should move that moved more than 1 cm: {moved}.", ""]
+    else:
+        lines += ["No other object moved by more than 1 cm.", ""]
+    counts = Counter(e.kind for e in result.events.events)
+    if counts:
+        lines += ["## Events", "", f"`events.jsonl` holds {sum(counts.values())} events: "]
+        lines[-1] += ", ".join(f"{kind} × {n}" for kind, n in counts.items()) + "."
+        lines.append("")
+    lines += _timing_lines(result)
+    lines += ["## Figures", ""]
+    for path, title, caption in FIGURES:
+        if path in present:
+            lines += [f"### {title}", "", f"![{title}]({path})", "", caption, ""]
+    if notes:
+        lines += ["## Not written", ""] + [f"- {n}" for n in notes] + [""]
+    lines += ["## Files", ""] + [f"- [{p}]({p})" for p in present] + ["- report.json", ""]
+    return "\n".join(lines)
