@@ -24,7 +24,7 @@ from intentio.agent.run_result import ActionRecord, RunResult, Snapshot, Stall
 from intentio.agent.table_grid import TableGrid
 from intentio.dft import Recorder, load_recording
 from intentio.plans import load_plan
-from intentio.viz.report import MARKER, RunDirectoryExists, RunOutputWarning, write_run
+from intentio.viz.report import MARKER, RunDirectoryExistsError, RunOutputWarning, write_run
 from intentio.viz.snapshots import field_rgb, video_frame
 from intentio.world import World
 from intentio.world.camera import world_to_pixel
@@ -104,6 +104,9 @@ def make_result(run_parts, placed=PLACED, **changes) -> RunResult:
     return replace(result, **changes)
 
 
+LIGHT = {"snapshots": [], "frames": []}  # for tests about other things than those figures
+
+
 def non_blank(path: Path) -> bool:
     image = matplotlib.image.imread(path)
     return image.ndim == 3 and float(image[..., :3].std()) > 0.05
@@ -141,7 +144,9 @@ def test_a_successful_run_writes_every_file(run_parts, tmp_path):
 
 
 def test_an_unsatisfied_action_means_no_success(run_parts, tmp_path):
-    result = make_result(run_parts, placed={k: v for k, v in PLACED.items() if k != "red_cube"})
+    result = make_result(
+        run_parts, placed={k: v for k, v in PLACED.items() if k != "red_cube"}, **LIGHT
+    )
     assert not result.success and not result.actions["A2"].satisfied
     out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE, force=False)
     report = json.loads((out / "report.json").read_text())
@@ -169,11 +174,11 @@ def test_a_stalled_interrupted_run_still_writes_a_report_saying_so(run_parts, tm
 
 
 def test_a_previous_run_is_refused_unless_forced(run_parts, tmp_path):
-    out = write_run(make_result(run_parts), tmp_path / "run", plan=PLAN, scene=SCENE)
-    with pytest.raises(RunDirectoryExists, match="--force"):
+    out = write_run(make_result(run_parts, snapshots=[]), tmp_path / "run", plan=PLAN, scene=SCENE)
+    with pytest.raises(RunDirectoryExistsError, match="--force"):
         write_run(make_result(run_parts, seed=7), out, plan=PLAN, scene=SCENE)
     assert json.loads((out / MARKER).read_text())["seed"] == 1
-    write_run(make_result(run_parts, seed=7, frames=[]), out, plan=PLAN, scene=SCENE, force=True)
+    write_run(make_result(run_parts, seed=7, **LIGHT), out, plan=PLAN, scene=SCENE, force=True)
     assert json.loads((out / MARKER).read_text())["seed"] == 7
     assert not (out / "video.mp4").exists()  # nothing of the old run stays behind
 
@@ -186,17 +191,18 @@ def test_a_failed_write_leaves_no_report_json(run_parts, tmp_path, monkeypatch):
 
     monkeypatch.setattr(report, "plot_overview", broken)
     with pytest.raises(OSError, match="disk full"):
-        write_run(make_result(run_parts), tmp_path / "run", plan=PLAN, scene=SCENE)
+        write_run(make_result(run_parts, **LIGHT), tmp_path / "run", plan=PLAN, scene=SCENE)
     assert (tmp_path / "run/events.jsonl").exists() and not (tmp_path / "run" / MARKER).exists()
     monkeypatch.undo()  # an incomplete directory is not a previous run: no --force needed
-    write_run(make_result(run_parts), tmp_path / "run", plan=PLAN, scene=SCENE)
+    write_run(make_result(run_parts, **LIGHT), tmp_path / "run", plan=PLAN, scene=SCENE)
     assert (tmp_path / "run" / MARKER).exists()
 
 
 def test_without_the_video_extra_the_rest_is_written(run_parts, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # import fails
     with pytest.warns(RunOutputWarning, match=r"intentio\[video\]"):
-        out = write_run(make_result(run_parts), tmp_path / "run", plan=PLAN, scene=SCENE)
+        result = make_result(run_parts, snapshots=[])
+        out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE)
     assert not (out / "video.mp4").exists() and (out / MARKER).exists()
     assert "pip install 'intentio[video]'" in (out / "report.md").read_text()
 

@@ -51,7 +51,7 @@ VIDEO_FPS = 10  # frames per second of video.mp4 (the loop grabs one frame per 1
 VIDEO_HELP = "pip install 'intentio[video]' (imageio with its ffmpeg plugin)"
 
 
-class RunDirectoryExists(FileExistsError):
+class RunDirectoryExistsError(FileExistsError):
     """The output directory already holds a complete previous run."""
 
 
@@ -144,7 +144,7 @@ def _prepare(out: Path, force: bool) -> None:
         raise NotADirectoryError(f"{out} is a file; give a directory for the run's outputs")
     if (out / MARKER).exists():
         if not force:
-            raise RunDirectoryExists(
+            raise RunDirectoryExistsError(
                 f"{out} already holds a previous run ({MARKER}); choose another directory "
                 "or pass --force to replace it"
             )
@@ -192,7 +192,7 @@ def write_run(
 ) -> Path:
     """Write the run directory (see the module docstring); returns its path.
 
-    Raises :class:`RunDirectoryExists` for a previous run without ``force``; a video that
+    Raises :class:`RunDirectoryExistsError` for a previous run without ``force``; a video that
     cannot be encoded (no ``[video]`` extra) is a :class:`RunOutputWarning`, the rest is
     written."""
     out = Path(out_dir)

@@ -103,7 +103,8 @@ def plot_snapshots(snapshots: Sequence, path: str | os.PathLike, title: str = ""
                 image = draw_table_field(ax, data, snap.table_extent, name)
             figure.colorbar(image, ax=ax, fraction=0.046, pad=0.02).ax.tick_params(labelsize=6)
     figure.suptitle((title + "\n" if title else "") + f"fields {VIEW}; contour: u = 0", fontsize=9)
-    figure.tight_layout()
+    # fixed spacing: tight_layout would measure every tick label again (seconds per figure)
+    figure.subplots_adjust(wspace=0.35, hspace=0.35, top=1 - 0.45 / figure.get_figheight())
     return save_figure(figure, path)
 
 
@@ -126,9 +127,7 @@ def plot_overview(
         axes[0, 0].set_title("overview camera, end of run", fontsize=9)
     ax = axes[0, -1]
     half_x, half_y = table_size[0] / 2, table_size[1] / 2
-    ax.add_patch(
-        plt.Rectangle((-half_y, -half_x), 2 * half_y, 2 * half_x, color="0.9", zorder=0)
-    )
+    ax.add_patch(plt.Rectangle((-half_y, -half_x), 2 * half_y, 2 * half_x, color="0.9", zorder=0))
     for name, (x, y, *_z) in objects.items():
         moved = name in highlight
         ax.plot(y, x, "o", color="tab:red" if moved else "0.4", markersize=6)
@@ -141,7 +140,6 @@ def plot_overview(
     ax.set_title("final positions (ground truth; red: moved by the plan)", fontsize=9)
     if title:
         figure.suptitle(title, fontsize=10)
-    figure.tight_layout()
     return save_figure(figure, path)
 
 
