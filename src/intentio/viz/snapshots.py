@@ -14,11 +14,20 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+from matplotlib import patheffects
 
 from .fields import plt, save_figure
 
 VIEW = "seen from the robot's base: +x (away from the robot) up, +y (robot's left) to the left"
 FIXATION_STYLE = dict(marker="+", color="white", markersize=18, markeredgewidth=2.5)
+STACKED = 0.03  # m: objects closer than this share a spot on the overview map
+LABEL = dict(
+    color="white",
+    fontsize=7,
+    ha="center",
+    va="bottom",
+    path_effects=[patheffects.withStroke(linewidth=2, foreground="black")],
+)
 
 
 def _extent(table_extent: tuple[float, float, float, float]) -> tuple[float, ...]:
@@ -60,7 +69,7 @@ def _index_memory(ax, memory: np.ndarray, labels: Sequence[str], table_extent) -
             if layer.max() > 0.0:
                 x, y = _peak_xy(layer, table_extent)
                 name = labels[i] if i < len(labels) else f"#{i}"
-                ax.annotate(name, (y, x), color="white", fontsize=7, ha="center", va="bottom")
+                ax.annotate(name, (y, x), xytext=(0, 7), textcoords="offset points", **LABEL)
     return image
 
 
@@ -104,7 +113,7 @@ def plot_snapshots(snapshots: Sequence, path: str | os.PathLike, title: str = ""
             figure.colorbar(image, ax=ax, fraction=0.046, pad=0.02).ax.tick_params(labelsize=6)
     figure.suptitle((title + "\n" if title else "") + f"fields {VIEW}; contour: u = 0", fontsize=9)
     # fixed spacing: tight_layout would measure every tick label again (seconds per figure)
-    figure.subplots_adjust(wspace=0.35, hspace=0.35, top=1 - 0.45 / figure.get_figheight())
+    figure.subplots_adjust(wspace=0.35, hspace=0.35, top=1 - 0.85 / figure.get_figheight())
     return save_figure(figure, path)
 
 
@@ -128,10 +137,16 @@ def plot_overview(
     ax = axes[0, -1]
     half_x, half_y = table_size[0] / 2, table_size[1] / 2
     ax.add_patch(plt.Rectangle((-half_y, -half_x), 2 * half_y, 2 * half_x, color="0.9", zorder=0))
+    labelled: list[tuple[float, float]] = []
     for name, (x, y, *_z) in objects.items():
         moved = name in highlight
-        ax.plot(y, x, "o", color="tab:red" if moved else "0.4", markersize=6)
-        ax.annotate(name, (y, x), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        ax.plot(
+            y, x, "o", color="tab:red" if moved else "0.4", markersize=6, zorder=3 if moved else 2
+        )
+        # stacked objects (a donut on its plate) get their labels one below the other
+        below = sum(np.hypot(x - a, y - b) < STACKED for a, b in labelled)
+        labelled.append((x, y))
+        ax.annotate(name, (y, x), fontsize=7, xytext=(3, 3 - 9 * below), textcoords="offset points")
     ax.set_xlim(half_y, -half_y)
     ax.set_ylim(-half_x, half_x)
     ax.set_aspect("equal")
