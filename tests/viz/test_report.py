@@ -22,7 +22,7 @@ from intentio.agent.events import EventLog, read_events
 from intentio.agent.rehearsal import rehearsal_architecture, watch
 from intentio.agent.run_result import ActionRecord, RunResult, Snapshot, Stall
 from intentio.agent.table_grid import TableGrid
-from intentio.dft import Recorder, load_recording
+from intentio.dft import Recorder, Recording, load_recording
 from intentio.plans import load_plan
 from intentio.viz.report import MARKER, RunDirectoryExistsError, RunOutputWarning, write_run
 from intentio.viz.snapshots import field_rgb, video_frame
@@ -55,7 +55,7 @@ def bump(x: float, y: float, amplitude: float = 8.0) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def run_parts():
-    structure = rehearsal_architecture(PLAN, seed=1)
+    structure = rehearsal_architecture(PLAN, seed=1, backend="numpy")  # no compile time
     recorder = Recorder(
         structure.architecture,
         [f"concepts.{k}" for k in ("AC", "AT", "AR", "OC", "DR")],
@@ -104,7 +104,8 @@ def make_result(run_parts, placed=PLACED, **changes) -> RunResult:
     return replace(result, **changes)
 
 
-LIGHT = {"snapshots": [], "frames": []}  # for tests about other things than those figures
+# for tests about other things than the snapshots, the overview image and the video
+LIGHT = {"snapshots": [], "frames": [], "overview_rgb": None}
 
 
 def non_blank(path: Path) -> bool:
@@ -159,9 +160,13 @@ def test_an_unsatisfied_action_means_no_success(run_parts, tmp_path):
 def test_a_stalled_interrupted_run_still_writes_a_report_saying_so(run_parts, tmp_path):
     stall = Stall(2400.0, "A4", "search", "search O6", {"priority": -1.3, "match": -4.0},
                   "no yellow banana found in 10 s of search")  # fmt: skip
+    rehearsal = run_parts[0]
+    actions = {a: ActionRecord() for a in PLAN.actions}
+    actions["A3"] = ActionRecord(rehearsal.started_ms["A3"], rehearsal.finished_ms["A3"], True)
+    actions["A4"] = ActionRecord(rehearsal.started_ms["A4"], None, False)
     result = make_result(
-        run_parts, order=["A3"], complete=False, success=False, stall=stall, interrupted=True,
-        snapshots=[], frames=[],
+        run_parts, order=["A3"], actions=actions, complete=False, success=False, stall=stall,
+        interrupted=True, **LIGHT,
     )  # fmt: skip
     out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE)
     report = json.loads((out / "report.json").read_text())
@@ -171,10 +176,30 @@ def test_a_stalled_interrupted_run_still_writes_a_report_saying_so(run_parts, tm
     assert "INTERRUPTED" in markdown and "## Where it stalled" in markdown
     assert "no yellow banana found" in markdown and "snapshots not drawn" in markdown
     assert not (out / "figures/snapshots.png").exists() and not (out / "video.mp4").exists()
+    assert non_blank(out / "figures/timeline.png")  # A4 drawn as unfinished
+    assert report["actions"]["A4"] == {
+        "start_ms": rehearsal.started_ms["A4"], "end_ms": None, "satisfied": False,
+    }  # fmt: skip
+
+
+def test_a_run_stopped_before_its_first_frame_still_writes_a_report(run_parts, tmp_path):
+    result = make_result(
+        run_parts, recording=Recording(np.zeros(0), {}), order=[], complete=False,
+        success=False, interrupted=True, sim_time_ms=0.0, **LIGHT,
+    )  # fmt: skip
+    out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE)
+    assert json.loads((out / MARKER).read_text())["real_time_factor"] == 0.0
+    assert "timeline not drawn" in (out / "report.md").read_text()
+    assert non_blank(out / "figures/overview.png")
 
 
 def test_a_previous_run_is_refused_unless_forced(run_parts, tmp_path):
-    out = write_run(make_result(run_parts, snapshots=[]), tmp_path / "run", plan=PLAN, scene=SCENE)
+    out = write_run(
+        make_result(run_parts, **(LIGHT | {"frames": [run_parts[5]]})),
+        tmp_path / "run",
+        plan=PLAN,
+        scene=SCENE,
+    )
     with pytest.raises(RunDirectoryExistsError, match="--force"):
         write_run(make_result(run_parts, seed=7), out, plan=PLAN, scene=SCENE)
     assert json.loads((out / MARKER).read_text())["seed"] == 1
@@ -189,7 +214,7 @@ def test_a_failed_write_leaves_no_report_json(run_parts, tmp_path, monkeypatch):
     def broken(*args, **kwargs):
         raise OSError("disk full")
 
-    monkeypatch.setattr(report, "plot_overview", broken)
+    monkeypatch.setattr(report, "save_recording", broken)
     with pytest.raises(OSError, match="disk full"):
         write_run(make_result(run_parts, **LIGHT), tmp_path / "run", plan=PLAN, scene=SCENE)
     assert (tmp_path / "run/events.jsonl").exists() and not (tmp_path / "run" / MARKER).exists()
@@ -201,7 +226,7 @@ def test_a_failed_write_leaves_no_report_json(run_parts, tmp_path, monkeypatch):
 def test_without_the_video_extra_the_rest_is_written(run_parts, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # import fails
     with pytest.warns(RunOutputWarning, match=r"intentio\[video\]"):
-        result = make_result(run_parts, snapshots=[])
+        result = make_result(run_parts, **(LIGHT | {"frames": [run_parts[5]]}))
         out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE)
     assert not (out / "video.mp4").exists() and (out / MARKER).exists()
     assert "pip install 'intentio[video]'" in (out / "report.md").read_text()
