@@ -60,7 +60,10 @@ class RunOutputWarning(UserWarning):
 
 
 def _float(value: float | None, digits: int = 3) -> float | None:
-    return None if value is None else round(float(value), digits)
+    """A rounded number for JSON; None for a missing or non-finite one (JSON has no NaN)."""
+    if value is None or not np.isfinite(value):
+        return None
+    return round(float(value), digits)
 
 
 def report_dict(result: RunResult) -> dict:

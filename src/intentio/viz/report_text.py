@@ -12,6 +12,7 @@ from intentio.plans import Plan
 
 from .snapshots import VIEW
 
+LISTED_EVENTS = 60  # events listed in the report; all of them are in events.jsonl
 FIGURES = (
     ("figures/timeline.png", "Timeline (Figure 3 style)",
      "Activation of the plan's nodes in the action concepts (AC), the action→target (AT) and "
@@ -57,6 +58,22 @@ def _stall_lines(result: RunResult) -> list[str]:
         lines += [f"| {name} | {value:.2f} |" for name, value in s.fields.items()]
         lines.append("")
     return lines
+
+
+def _event_lines(result: RunResult) -> list[str]:
+    events = result.events.events
+    if not events:
+        return []
+    counts = Counter(e.kind for e in events)
+    lines = ["## Events", "", f"`events.jsonl` holds {len(events)} events: "]
+    lines[-1] += ", ".join(f"{kind} × {n}" for kind, n in counts.items()) + "."
+    lines += ["", "| t (s) | event | details |", "|---:|---|---|"]
+    for event in events[:LISTED_EVENTS]:
+        details = ", ".join(f"{k}: {v}" for k, v in event.detail.items()).replace("|", "\\|")
+        lines.append(f"| {event.time_ms / 1000:.2f} | {event.kind} | {details} |")
+    if len(events) > LISTED_EVENTS:
+        lines.append(f"| … | {len(events) - LISTED_EVENTS} more in `events.jsonl` | |")
+    return lines + [""]
 
 
 def _timing_lines(result: RunResult) -> list[str]:
@@ -125,11 +142,7 @@ def report_markdown(
         lines += [f"Objects no action should move that moved more than 1 cm: {moved}.", ""]
     else:
         lines += ["No other object moved by more than 1 cm.", ""]
-    counts = Counter(e.kind for e in result.events.events)
-    if counts:
-        lines += ["## Events", "", f"`events.jsonl` holds {sum(counts.values())} events: "]
-        lines[-1] += ", ".join(f"{kind} × {n}" for kind, n in counts.items()) + "."
-        lines.append("")
+    lines += _event_lines(result)
     lines += _timing_lines(result)
     lines += ["## Figures", ""]
     for path, title, caption in FIGURES:
