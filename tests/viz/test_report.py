@@ -149,7 +149,7 @@ def test_an_unsatisfied_action_means_no_success(run_parts, tmp_path):
         run_parts, placed={k: v for k, v in PLACED.items() if k != "red_cube"}, **LIGHT
     )
     assert not result.success and not result.actions["A2"].satisfied
-    out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE, force=False)
+    out = write_run(result, tmp_path / "run")  # plan and scene read from the result's paths
     report = json.loads((out / "report.json").read_text())
     assert report["success"] is False
     assert [n for n, a in report["actions"].items() if not a["satisfied"]] == ["A2"]

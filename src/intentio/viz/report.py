@@ -30,8 +30,8 @@ from intentio.agent.evaluation import (
 from intentio.agent.run_result import RunResult
 from intentio.atomic import atomic_path
 from intentio.dft import save_recording
-from intentio.plans import Plan, action_concepts, object_concepts
-from intentio.world.scene import Scene
+from intentio.plans import Plan, action_concepts, load_plan, object_concepts
+from intentio.world.scene import Scene, load_scene
 
 from .report_text import report_markdown
 from .snapshots import plot_overview, plot_snapshots
@@ -191,13 +191,21 @@ def _figures(result: RunResult, out: Path, plan: Plan, scene: Scene, notes: list
 
 
 def write_run(
-    result: RunResult, out_dir: str | os.PathLike, *, plan: Plan, scene: Scene, force: bool = False
+    result: RunResult,
+    out_dir: str | os.PathLike,
+    *,
+    plan: Plan | None = None,
+    scene: Scene | None = None,
+    force: bool = False,
 ) -> Path:
-    """Write the run directory (see the module docstring); returns its path.
+    """Write the run directory (see the module docstring); returns its path. ``plan`` and
+    ``scene`` default to the files the result names.
 
     Raises :class:`RunDirectoryExistsError` for a previous run without ``force``; a video that
     cannot be encoded (no ``[video]`` extra) is a :class:`RunOutputWarning`, the rest is
     written."""
+    plan = plan if plan is not None else load_plan(result.plan_path)
+    scene = scene if scene is not None else load_scene(result.scene_path)
     out = Path(out_dir)
     _prepare(out, force)
     notes: list[str] = []
