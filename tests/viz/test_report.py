@@ -113,7 +113,10 @@ def non_blank(path: Path) -> bool:
     return image.ndim == 3 and float(image[..., :3].std()) > 0.05
 
 
-def test_a_successful_run_writes_every_file(run_parts, tmp_path):
+def test_a_successful_run_writes_every_file(run_parts, tmp_path, monkeypatch):
+    import intentio.viz.report as report_module
+
+    monkeypatch.setattr(report_module, "SNAPSHOTS_PER_PAGE", 1)  # two pages of one snapshot
     result = make_result(run_parts)
     assert result.success and result.order == ["A3", "A4", "A1", "A2"]
     out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE)
@@ -132,12 +135,14 @@ def test_a_successful_run_writes_every_file(run_parts, tmp_path):
     assert read_events(out / "events.jsonl") == [e.as_json() for e in result.events.events]
     recording = load_recording(out / "recording.h5")
     np.testing.assert_allclose(recording["concepts.DR"], result.recording["concepts.DR"])
-    for name in ("timeline", "snapshots", "overview"):
+    for name in ("timeline", "snapshots", "snapshots_2", "overview"):
         assert non_blank(out / "figures" / f"{name}.png"), name
     markdown = (out / "report.md").read_text()
-    for link in ("figures/timeline.png", "figures/snapshots.png", "figures/overview.png"):
+    figures = ("timeline", "snapshots", "snapshots_2", "overview")
+    for link in (f"figures/{name}.png" for name in figures):
         assert f"]({link})" in markdown
-    assert PLAN.phrase("A1") in markdown and "A3 → A4 → A1 → A2" in markdown
+    assert PLAN.phrase("A1") in markdown
+    assert "A3 → A4 → A1 → A2 (an order the plan allows)" in markdown
     assert "No other object moved by more than 1 cm" in markdown
     import imageio.v2 as imageio
 

@@ -47,8 +47,14 @@ OUTPUTS = (
     "figures/snapshots.png",
     "figures/overview.png",
 )
+SNAPSHOTS_PER_PAGE = 6  # rows of one snapshots figure (more go to snapshots_2.png, ...)
 VIDEO_FPS = 10  # frames per second of video.mp4 (the loop grabs one frame per 100 ms)
 VIDEO_HELP = "pip install 'intentio[video]' (imageio with its ffmpeg plugin)"
+
+
+def snapshot_page(page: int) -> str:
+    """The file of the ``page``-th snapshots figure (1: ``figures/snapshots.png``)."""
+    return "figures/snapshots.png" if page == 1 else f"figures/snapshots_{page}.png"
 
 
 class RunDirectoryExistsError(FileExistsError):
@@ -152,8 +158,11 @@ def _prepare(out: Path, force: bool) -> None:
                 "or pass --force to replace it"
             )
         (out / MARKER).unlink()  # from here on the directory is an incomplete run
-        for name in OUTPUTS:
-            (out / name).unlink(missing_ok=True)
+    # what a replaced or an unfinished earlier write left must not pass for this run's
+    for name in OUTPUTS:
+        (out / name).unlink(missing_ok=True)
+    for page in out.glob("figures/snapshots_*.png"):
+        page.unlink()
     (out / "figures").mkdir(parents=True, exist_ok=True)
 
 
@@ -177,7 +186,11 @@ def _figures(result: RunResult, out: Path, plan: Plan, scene: Scene, notes: list
     else:
         notes.append("timeline not drawn: the recording holds fewer than two frames")
     if result.snapshots:
-        plot_snapshots(result.snapshots, out / "figures/snapshots.png", title=title)
+        pages = range(0, len(result.snapshots), SNAPSHOTS_PER_PAGE)
+        for page, first in enumerate(pages, 1):
+            chunk = result.snapshots[first : first + SNAPSHOTS_PER_PAGE]
+            heading = title + (f" · page {page} of {len(pages)}" if len(pages) > 1 else "")
+            plot_snapshots(chunk, out / snapshot_page(page), title=heading)
     else:
         notes.append("snapshots not drawn: the run took no snapshot")
     plot_overview(
@@ -222,7 +235,11 @@ def write_run(
     displaced = displaced_objects(
         initial_positions(scene), result.objects, exclude=moved_objects(plan, scene)
     )
+    pages = sorted(out.glob("figures/snapshots_*.png"), key=lambda f: int(f.stem.split("_")[1]))
     present = [name for name in OUTPUTS if (out / name).exists()]
+    if pages:  # further snapshot pages right after the first
+        at = present.index(snapshot_page(1)) + 1
+        present[at:at] = [f"figures/{f.name}" for f in pages]
     text = report_markdown(result, plan, evaluation, displaced, present, notes)
     with atomic_path(out / "report.md") as tmp:
         tmp.write_text(text, encoding="utf-8")

@@ -30,6 +30,17 @@ def _seconds(ms: float | None) -> str:
     return "—" if ms is None else f"{ms / 1000:.2f}"
 
 
+def _order(result: RunResult, plan: Plan, evaluation: Evaluation) -> str:
+    if not result.order:
+        return "no action completed"
+    done = " → ".join(result.order)
+    if evaluation.order_allowed:
+        return f"{done} (an order the plan allows)"
+    if sorted(set(result.order)) == sorted(plan.actions):
+        return f"{done} (NOT an order the plan allows)"
+    return f"{done} ({len(set(result.order))} of {len(plan.actions)} actions)"
+
+
 def _status(result: RunResult) -> str:
     if result.success:
         return "SUCCESS"
@@ -104,12 +115,13 @@ def report_markdown(
         f"- simulated {result.sim_time_ms / 1000:.2f} s in {result.wall_time_s:.1f} s wall time "
         f"(real-time factor {result.real_time_factor:.2f}), backend {result.backend or '?'}, "
         f"intentio {result.version or '?'}",
-        f"- order: {' → '.join(result.order) or 'no action completed'}"
-        f" ({'allowed' if evaluation.order_allowed else 'not an order the plan allows'})",
+        f"- order: {_order(result, plan, evaluation)}",
         f"- plan complete: {'yes' if result.complete else 'no'}",
     ]
     if result.interrupted:
         lines.append("- the run was interrupted (Ctrl-C); this is what it had done so far")
+    elif result.stall is None and not result.complete:
+        lines.append("- the run ended with the plan incomplete, without a stall (time limit)")
     lines += [
         "",
         "## Actions",
@@ -145,9 +157,11 @@ def report_markdown(
     lines += _event_lines(result)
     lines += _timing_lines(result)
     lines += ["## Figures", ""]
-    for path, title, caption in FIGURES:
-        if path in present:
-            lines += [f"### {title}", "", f"![{title}]({path})", "", caption, ""]
+    for figure, title, caption in FIGURES:
+        pages = [p for p in present if p == figure or p.startswith(figure[: -len(".png")] + "_")]
+        if pages:
+            lines += [f"### {title}", ""]
+            lines += [f"![{title}]({page})\n" for page in pages] + [caption, ""]
     if notes:
         lines += ["## Not written", ""] + [f"- {n}" for n in notes] + [""]
     lines += ["## Files", ""] + [f"- [{p}]({p})" for p in present] + ["- report.json", ""]

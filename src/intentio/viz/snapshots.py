@@ -10,6 +10,7 @@ region inside it.
 from __future__ import annotations
 
 import os
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -20,6 +21,8 @@ from .fields import plt, save_figure
 
 VIEW = "seen from the robot's base: +x (away from the robot) up, +y (robot's left) to the left"
 FIXATION_STYLE = dict(marker="+", color="white", markersize=18, markeredgewidth=2.5)
+COLOUR_SPAN = 1.0  # activation: the colour scale covers at least [-1, 1] around the threshold
+LABEL_WIDTH = 40  # characters per line of a snapshot's label
 STACKED = 0.03  # m: objects closer than this share a spot on the overview map
 LABEL = dict(
     color="white",
@@ -41,7 +44,12 @@ def draw_table_field(ax, data: np.ndarray, table_extent, title: str, cmap: str =
     """One table-plane field in the robot's view, with the threshold contour; returns the
     image (for a colour bar)."""
     extent = _extent(table_extent)
-    image = ax.imshow(data, origin="lower", extent=extent, cmap=cmap, aspect="equal")
+    # the colour range always spans the threshold, so a field without a peak looks dark
+    # instead of showing its noise at full contrast
+    low, high = min(float(data.min()), -COLOUR_SPAN), max(float(data.max()), COLOUR_SPAN)
+    image = ax.imshow(
+        data, origin="lower", extent=extent, cmap=cmap, aspect="equal", vmin=low, vmax=high
+    )
     if data.min() < 0.0 < data.max():
         ax.contour(data, levels=[0.0], colors="k", linewidths=0.8, origin="lower", extent=extent)
     ax.set_xlim(extent[1], extent[0])  # +y (the robot's left) on the left
@@ -85,7 +93,7 @@ def plot_snapshots(snapshots: Sequence, path: str | os.PathLike, title: str = ""
     if not snapshots:
         raise ValueError("plot_snapshots: no snapshots to draw")
     figure, axes = plt.subplots(
-        len(snapshots), 4, figsize=(13, 2.9 * len(snapshots)), squeeze=False
+        len(snapshots), 4, figsize=(13, 3.1 * len(snapshots)), squeeze=False
     )
     for row, snap in zip(axes, snapshots):
         camera = row[0]
@@ -94,8 +102,9 @@ def plot_snapshots(snapshots: Sequence, path: str | os.PathLike, title: str = ""
             camera.plot(*snap.fixation_px, **FIXATION_STYLE)
         camera.set_xticks([])
         camera.set_yticks([])
-        camera.set_title(f"t = {snap.time_ms / 1000:.2f} s · camera + fixation", fontsize=8)
-        camera.set_ylabel(snap.label, fontsize=8)
+        label = textwrap.fill(snap.label, LABEL_WIDTH)
+        camera.set_title(f"t = {snap.time_ms / 1000:.2f} s · {label}", fontsize=8)
+        camera.set_xlabel("robot camera, + fixation", fontsize=7)
         panels = [
             (row[1], snap.priority, "priority map"),
             (row[2], snap.index_memory, None),
