@@ -98,3 +98,153 @@ class IndexMemoryParameters:
                 "IndexMemoryParameters: write_gain must make only the AND of all three write "
                 f"inputs supra-threshold (2 x gain < {-self.resting_level} < 3 x gain)"
             )
+
+
+# -- motor behaviours (Transport > Grab {Reach, Close}, Place {Reach, Open}) ------------------
+@dataclass(frozen=True)
+class BehaviourParameters:
+    """One elementary behaviour (MODEL.md 2.2/2.3): intention, CoS and CoS-memory nodes and the
+    precondition / competition nodes between behaviours. Gains in activation units, times in
+    ms. Node weights follow Richter's variant (separate CoS memory) with cedar's +6 task drive;
+    the threshold arithmetic is in each comment (h = -5)."""
+
+    resting_level: float = -5.0
+    beta: float = 100.0  # AbsSigmoid steepness (cedar nodes)
+    noise: float = 0.1  # cedar's default input noise gain; nodes need no symmetry breaking
+    # 50 ms instead of cedar's 100: a transport has 7 switches, each costs ~2 tau
+    tau_intention: float = 50.0
+    tau_cos: float = 50.0
+    # memory decays within ~1 tau of losing its task: short, so that a gap of ~100 ms between
+    # two consecutive Transports already resets it (the restart hazard of MODEL.md 2.4)
+    tau_memory: float = 20.0
+    # the start-up hazard of MODEL.md 2.3: a precondition node must be on before the gated
+    # intention node crosses threshold; 20 ms vs 50 ms gives it ~40 ms head start
+    tau_precondition: float = 20.0
+    tau_competition: float = 10.0
+    # the top behaviour's task node: the production node's output (0..1) x 6 puts it at +1
+    tau_task: float = 20.0
+    task_node_gain: float = 6.0
+    task_to_intention: float = 6.0  # -5 + 6 + self = +2 with the task on
+    intention_self: float = 1.0  # holds the intention through noise
+    memory_to_intention: float = 7.0  # done: -5 + 6 + 1 - 7 = -5, off
+    task_to_cos: float = 1.0  # CoS node primed at -5 + 1 + 3 = -1 while intending ...
+    intention_to_cos: float = 3.0
+    condition_to_cos: float = 2.0  # ... and on (+1) once its condition is sensed
+    task_to_memory: float = 2.5  # CoS memory primed at -2.5 inside its task ...
+    cos_to_memory: float = 3.0  # ... switched on by the CoS (+0.5) ...
+    memory_self: float = 4.5  # ... and latched (-5 + 2.5 + 4.5 = +2); without task -0.5: off
+    precondition_task: float = 5.5  # precondition on at +0.5 (+2.5 self) inside the task
+    precondition_self: float = 2.5
+    precondition_release: float = 5.5  # predecessor's CoS memory: -5 + 5.5 - 5.5 = -5, off
+    precondition_block: float = 6.5  # held intention: -5 + 6 + 1 - 6.5 = -4.5
+    competition_task: float = 2.5  # competition node on only with task AND A's intention
+    competition_intention: float = 2.5
+    competition_self: float = 1.5
+    competition_block: float = 6.0
+
+    def __post_init__(self) -> None:
+        h = self.resting_level
+        if not h + self.task_to_intention > 0 > h + self.task_to_cos + self.intention_to_cos:
+            raise ValueError(
+                "BehaviourParameters: the task must switch the intention on while the CoS node "
+                "stays primed below threshold (h + task_to_intention > 0 > h + task_to_cos + "
+                "intention_to_cos)"
+            )
+        if h + self.task_to_memory + self.memory_self <= 0 or h + self.memory_self >= 0:
+            raise ValueError(
+                "BehaviourParameters: the CoS memory must latch only inside its task "
+                "(h + task_to_memory + memory_self > 0 > h + memory_self)"
+            )
+
+
+@dataclass(frozen=True)
+class ArmParameters:
+    """Arm target field (Reach's intention field on the table grid), Reach CoS field, the
+    motion node and the height fields. Widths in samples (1 cm on the default grid), heights
+    in metres, gains in activation units, times in ms."""
+
+    resting_level: float = -5.0
+    beta: float = 100.0
+    noise: float = 0.1
+    tau_target: float = 40.0
+    # the recalled location (index memory read-out, ~4 cm across) -5 + 3 stays below threshold
+    # until a Reach intention boosts the field by 3 (MODEL.md 2.2 step 3)
+    recall_gain: float = 3.0
+    intention_boost: float = 3.0
+    # a compact peak (~1.5 cm radius) whatever the size of the recalled blob: local excitation,
+    # surround inhibition; the centroid is the end-effector target
+    target_excitation: float = 3.0
+    target_excitation_sigma: float = 1.5
+    target_inhibition: float = 3.0
+    target_inhibition_sigma: float = 4.0
+    # Reach CoS field: pre-shaped by the blurred intention field (cedar: G(2.5, 1.2) x 3),
+    # sensed end effector as a Gaussian; tolerance tuned to <= 1.5 cm (tests/agent/test_motor)
+    tau_cos_field: float = 20.0
+    preshape_gain: float = 3.6
+    preshape_sigma: float = 1.0
+    sensed_amplitude: float = 3.0
+    sensed_sigma: float = 0.8  # samples (0.8 cm)
+    # "the arm has stopped": a motion node fed by the end-effector speed (|dee|/dt, plus the
+    # finger speed) in units of stop_speed; on above stop_speed, it vetoes Reach and Close CoS
+    tau_motion: float = 20.0
+    stop_speed: float = 0.01  # m/s
+    motion_gain: float = 6.0  # -5 + 6 x speed/stop_speed: on above stop_speed
+    motion_clip: float = 4.0  # the encoded speed saturates: the node needs no more
+    motion_veto: float = 3.0  # CoS node with its condition: -5 + 1 + 3 + 2 - 3 = -2
+    # height fields (0 .. height_range m): remembered target height and place-surface height,
+    # held while the Transport intention is on (-5 + 3 + 3 = +1)
+    height_samples: int = 30
+    height_range: float = 0.15
+    height_sigma: float = 1.0  # samples of the input Gaussian
+    tau_height: float = 40.0
+    height_input_gain: float = 3.0
+    height_boost: float = 3.0
+    # grasp height = max(grasp_min, grasp_fraction x height - grasp_offset): the world's pads
+    # reach below the end-effector site; 0.6 and 1 cm are the world demo's values for boxes
+    grasp_fraction: float = 0.6
+    grasp_offset: float = 0.01
+    grasp_min: float = 0.008
+    place_margin: float = 0.006  # release just above the surface (world demo: 6 mm)
+
+
+@dataclass(frozen=True)
+class GripperParameters:
+    """The 1-D aperture intention field shared by Open and Close, its CoS field and the
+    holding node. Aperture samples run from closed (0) to open (samples - 1)."""
+
+    resting_level: float = -5.0
+    beta: float = 100.0
+    noise: float = 0.1
+    samples: int = 15  # Richter's gripper field
+    max_opening: float = 0.11  # m between the pads, fully open (world: 2 x 55 mm)
+    tau_field: float = 30.0
+    intention_boost: float = 3.0  # homogeneous boost by Open or Close ...
+    intention_input: float = 4.0  # ... plus its end of the aperture axis: -5 + 3 + 4 = +2
+    input_sigma: float = 1.0  # samples
+    # Richter: Close at sample 1, Open at 14 (of 15). The sensed aperture maps closed..open
+    # onto the same two samples, so the Open peak and a wide-open gripper overlap; one
+    # sample of margin keeps both peaks off the zero border
+    closed_sample: int = 1
+    open_sample: int = 13
+    tau_cos_field: float = 20.0
+    preshape_gain: float = 3.0
+    preshape_sigma: float = 1.0
+    sensed_amplitude: float = 3.0
+    sensed_sigma: float = 1.0
+    tau_holding: float = 30.0
+    holding_gain: float = 6.0  # -5 + 6 = +1 while the pads hold an object
+    holding_veto: float = 3.0  # Open is done only when nothing is held
+
+
+@dataclass(frozen=True)
+class MotorParameters:
+    """The motor sub-network: its behaviours, arm and gripper."""
+
+    behaviour: BehaviourParameters = BehaviourParameters()
+    arm: ArmParameters = ArmParameters()
+    gripper: GripperParameters = GripperParameters()
+    # a role index (N_O) is read from index memory only while its behaviour intends it:
+    # -5 + 3 (index) + 3 (Grab or Place intention) = +1, an AND
+    gate_tau: float = 20.0
+    gate_index_gain: float = 3.0
+    gate_intention_gain: float = 3.0
