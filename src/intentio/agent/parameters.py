@@ -248,3 +248,24 @@ class MotorParameters:
     gate_tau: float = 20.0
     gate_index_gain: float = 3.0
     gate_intention_gain: float = 3.0
+
+
+@dataclass(frozen=True)
+class TransportParameters:
+    """The ``intentio agent transport`` runner: motor + index memory (+ relations) in the
+    world, with a labelled perception stand-in that writes the objects' table locations."""
+
+    dt: float = 5.0  # ms Euler step; tau >= 20 ms everywhere (dt / tau <= 0.25)
+    control_period: float = 20.0  # ms, the world's control period: sense, think, command
+    # index slots: the target, the reference, the relational location (where Place reaches)
+    max_objects: int = 3
+    # stand-in perception: each write holds index, location and gate for write_ms, then
+    # leaves settle_ms for the self-sustained peak (index memory tests: 400 ms suffice)
+    write_ms: float = 400.0
+    settle_ms: float = 200.0
+    write_sigma: float = 1.5  # samples: the attended location's blob
+    after_cos_ms: float = 600.0  # watch on after Transport's CoS: the released object settles
+    max_time_ms: float = 30000.0
+    record_interval: float = 50.0  # ms between frames of recording.h5
+    motor: MotorParameters = MotorParameters()
+    index_memory: IndexMemoryParameters = IndexMemoryParameters()

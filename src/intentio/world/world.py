@@ -209,8 +209,12 @@ class World:
             return image[..., 0].copy()
         return image.copy()
 
-    def observe(self) -> Observation:
-        """The robot's senses: colour and depth images, camera angles, end effector."""
+    def observe(self, images: bool = True) -> Observation:
+        """The robot's senses: colour and depth images, camera angles, end effector.
+        ``images=False`` skips rendering (empty rgb and depth) for a body-only loop."""
+        if not images:
+            rgb, depth = np.zeros((0, 0, 3), np.uint8), np.zeros((0, 0), np.float32)
+            return self._observation(rgb, depth)
         if self._eye is None:
             try:
                 self._eye = RGBDCamera(self.model, "eye", self.width, self.height)
@@ -219,6 +223,9 @@ class World:
 
                 raise RuntimeError(f"cannot create a renderer ({exc}). {HELP}") from exc
         rgb, depth = self._eye.render(self.data)
+        return self._observation(rgb, depth)
+
+    def _observation(self, rgb: np.ndarray, depth: np.ndarray) -> Observation:
         return Observation(
             rgb=rgb,
             depth=depth,

@@ -1,0 +1,253 @@
+"""One transport in the world: the motor behaviours and index memory (and, when built, the
+relational location network) coupled to the simulated arm.
+
+Perception and the conceptual structure are **stand-ins** here, labelled ``standin.*``: the
+stand-in perception writes the target's and the reference's table locations (and heights) from
+the scene file into index memory through its write ports, one after the other, as the visual
+search would; the stand-in conceptual structure holds the Transport task and the role indices.
+The relational location (index slot 2) is written by the relation network when one is built,
+otherwise (``on_top_of`` only) by the stand-in at the reference's location. Everything after
+that is neural: which behaviour runs, where the arm goes, when the gripper closes, when it is
+done. Python only encodes sensors, reads the gated peaks out as commands and records.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from intentio.dft import Architecture, ExternalInput, Recorder
+from intentio.plans import action_concepts
+from intentio.world import Scene, World
+from intentio.world.assets import object_geoms
+
+from .index_memory import IndexMemory, build_index_memory
+from .motor import SEQUENCE, Motor, build_motor
+from .motor.interface import (
+    encode_aperture,
+    encode_end_effector,
+    encode_height,
+    encode_motion,
+    gaussian_on_grid,
+    motor_command,
+)
+from .parameters import TransportParameters
+from .ports import OutputPort, wire
+from .table_grid import TableGrid
+
+STAND_IN = (
+    "stand-in perception: the target's and the reference's table locations and heights are "
+    "read from the scene file and written into index memory (as the visual search would); "
+    "the task and role indices are held by a stand-in for the conceptual structure"
+)
+SLOTS = {"target": 0, "reference": 1, "location": 2}  # index-memory slots of the roles
+SENSORS = ("end_effector", "motion", "aperture", "holding")
+
+
+@dataclass
+class TransportResult:
+    """What one transport did (positions are ground truth, for evaluation)."""
+
+    done: bool
+    time_ms: float
+    events: list[dict] = field(default_factory=list)
+    objects: dict[str, list[float]] = field(default_factory=dict)
+    start_objects: dict[str, list[float]] = field(default_factory=dict)
+    place_location: tuple[float, float] | None = None  # read from the arm target
+    stand_in: str = STAND_IN
+
+    def as_json(self) -> dict:
+        """The record printed by ``intentio agent transport --json``."""
+        return {
+            "done": self.done,
+            "objects": self.objects,
+            "time_ms": round(self.time_ms, 3),
+            "events": self.events,
+            "stand_in": self.stand_in,
+        }
+
+
+@dataclass
+class TransportRun:
+    """The architecture of one transport, with its world and handles."""
+
+    world: World
+    architecture: Architecture
+    grid: TableGrid
+    motor: Motor
+    index_memory: IndexMemory
+    target: str
+    relation: str
+    reference: str
+    parameters: TransportParameters
+    recorder: Recorder | None = None
+
+
+def object_height(scene: Scene, name: str) -> float:
+    """Height (m) of a scene object as it rests on the table."""
+    obj = scene.objects[scene.names().index(name)]
+    return 2.0 * object_geoms(obj, "1 1 1 1")[1]
+
+
+def grasp_yaw(scene: Scene, name: str) -> float:
+    """Stand-in for a perceived orientation: the gripper closes across the narrow side."""
+    obj = scene.objects[scene.names().index(name)]
+    yaw = math.radians(obj.yaw)
+    return yaw + math.pi / 2 if obj.shape in ("block", "banana") else yaw
+
+
+def build_transport(
+    scene: Scene,
+    target: str,
+    relation: str,
+    reference: str,
+    seed: int = 0,
+    params: TransportParameters | None = None,
+    backend: str | None = None,
+    record: bool = False,
+) -> TransportRun:
+    """The world, the motor and index memory, the stand-ins and the sensor inputs, wired."""
+    p = params or TransportParameters()
+    names = scene.names()
+    for role, name in (("target", target), ("reference", reference)):
+        if name not in names:
+            raise ValueError(f"{role} {name!r} is not in the scene; objects: {', '.join(names)}")
+    if target == reference:
+        raise ValueError("the target and the reference must be different objects")
+    if relation != "on_top_of":
+        raise ValueError(
+            f"relation {relation!r} needs the relation network, which is not built here; "
+            "use on_top_of"
+        )
+    world = World(scene, seed=seed)
+    grid = TableGrid.over_table(scene.table.size, 0.01)
+    arch = Architecture(dt=p.dt, seed=seed, backend=backend)
+    memory = build_index_memory(arch, grid, p.max_objects, p.index_memory)
+    motor = build_motor(arch, grid, p.max_objects, p.motor)
+    n_o = p.max_objects
+    stand_ins = {
+        "task": (len(action_concepts()),),
+        "target_index": (n_o,),
+        "reference_index": (n_o,),
+        "target_height": (p.motor.arm.height_samples,),
+        "place_height": (p.motor.arm.height_samples,),
+    }
+    for name, shape in stand_ins.items():
+        arch.add(ExternalInput(f"standin.{name}", shape))
+        wire(arch, OutputPort(f"standin.{name}"), motor.inputs[name])
+    for name, shape in (("index", (n_o,)), ("location", grid.shape), ("gate", ())):
+        arch.add(ExternalInput(f"standin.write_{name}", shape))
+        wire(arch, OutputPort(f"standin.write_{name}"), memory.inputs[name])
+    for name in SENSORS:
+        arch.add(ExternalInput(f"sensor.{name}", motor.inputs[name].shape))
+        wire(arch, OutputPort(f"sensor.{name}"), motor.inputs[name])
+    wire(arch, memory.outputs["recall.reach"], motor.inputs["recall"])
+    wire(arch, motor.outputs["read.target"], memory.inputs["read.reach"])
+    wire(arch, motor.outputs["read.reference"], memory.inputs["read.reach"])
+    run = TransportRun(world, arch, grid, motor, memory, target, relation, reference, p)
+    if record:
+        nodes = [
+            getattr(motor.behaviours[b], kind)
+            for b in SEQUENCE
+            for kind in ("intention", "cos", "memory")
+        ]
+        fields = [motor.outputs["arm_target"].element, motor.outputs["aperture"].element]
+        run.recorder = Recorder(arch, [*fields, *nodes], interval=p.record_interval)
+    return run
+
+
+def _sense(run: TransportRun, previous) -> tuple:
+    """Encode the body's state into the sensor inputs; return it for the next speed."""
+    obs = run.world.observe(images=False)
+    arch, p = run.architecture, run.parameters.motor
+    ee, opening = obs.ee_position, obs.gripper_opening
+    if previous is None:
+        speed = 0.0
+    else:
+        period = run.parameters.control_period / 1000.0
+        speed = (np.linalg.norm(ee - previous[0]) + abs(opening - previous[1])) / period
+    arch["sensor.end_effector"].value = encode_end_effector(run.grid, p.arm, ee)
+    arch["sensor.motion"].value = encode_motion(p.arm, speed)
+    arch["sensor.aperture"].value = encode_aperture(p.gripper, opening)
+    arch["sensor.holding"].value = float(obs.holding)
+    return ee, opening
+
+
+def _step(run: TransportRun, previous, act: bool = True):
+    p = run.parameters
+    previous = _sense(run, previous)
+    run.architecture.run(duration=p.control_period)
+    if act:
+        command = motor_command(run.architecture, run.motor)
+        run.world.command(ee_target=command.ee_target, gripper=command.gripper)
+    run.world.step(p.control_period)
+    return previous
+
+
+def _write(run: TransportRun, slot: int, name: str, previous):
+    """Stand-in perception: write ``name``'s scene location into index slot ``slot``."""
+    arch, p = run.architecture, run.parameters
+    obj = run.world.scene.objects[run.world.scene.names().index(name)]
+    arch["standin.write_index"].value = np.eye(p.max_objects)[slot]
+    arch["standin.write_location"].value = gaussian_on_grid(run.grid, *obj.position, p.write_sigma)
+    arch["standin.write_gate"].value = 1.0
+    for _ in range(round(p.write_ms / p.control_period)):
+        previous = _step(run, previous, act=False)
+    for key in ("index", "location", "gate"):
+        element = arch[f"standin.write_{key}"]
+        element.value = np.zeros(element.shape)
+    for _ in range(round(p.settle_ms / p.control_period)):
+        previous = _step(run, previous, act=False)
+    return previous
+
+
+def _positions(world: World) -> dict[str, list[float]]:
+    return {s.name: [round(float(v), 5) for v in s.position] for s in world.ground_truth()}
+
+
+def run_transport(run: TransportRun, max_time_ms: float | None = None) -> TransportResult:
+    """Stand-in perception first, then the neural transport until Transport's CoS (plus a
+    short settling time) or ``max_time_ms`` of simulated time."""
+    arch, p, motor = run.architecture, run.parameters, run.motor
+    scene = run.world.scene
+    limit = max_time_ms or p.max_time_ms
+    result = TransportResult(False, 0.0, start_objects=_positions(run.world))
+    previous = None
+    previous = _write(run, SLOTS["target"], run.target, previous)
+    previous = _write(run, SLOTS["reference"], run.reference, previous)
+    previous = _write(run, SLOTS["location"], run.reference, previous)  # on_top_of
+    arm = p.motor.arm
+    arch["standin.target_height"].value = encode_height(arm, object_height(scene, run.target))
+    on_top = run.relation == "on_top_of"
+    surface = object_height(scene, run.reference) if on_top else 0.0
+    arch["standin.place_height"].value = encode_height(arm, surface)
+    arch["standin.target_index"].value = np.eye(p.max_objects)[SLOTS["target"]]
+    arch["standin.reference_index"].value = np.eye(p.max_objects)[SLOTS["location"]]
+    run.world.command(yaw=grasp_yaw(scene, run.target))
+    arch["standin.task"].value = np.eye(len(action_concepts()))[
+        action_concepts().index("transport")
+    ]
+    start = run.world.time_ms
+    was_on = {b: False for b in SEQUENCE}
+    done_at = None
+    while run.world.time_ms - start < limit:
+        previous = _step(run, previous)
+        if float(arch[motor.behaviours["place.reach"].intention].output) > 0.5:
+            xy = run.grid.centroid(arch[motor.outputs["arm_target"].element].output)
+            if xy is not None:
+                result.place_location = xy
+        for b in SEQUENCE:
+            on = float(arch[motor.behaviours[b].memory].output) > 0.5
+            if on and not was_on[b]:
+                result.events.append({"cos": b, "time_ms": round(run.world.time_ms - start, 1)})
+            was_on[b] = on
+        if was_on["transport"] and done_at is None:
+            done_at = run.world.time_ms
+        if done_at is not None and run.world.time_ms - done_at >= p.after_cos_ms:
+            break
+    result.done = done_at is not None
+    result.time_ms = (done_at if done_at is not None else run.world.time_ms) - start
+    result.objects = _positions(run.world)
+    return result
