@@ -167,6 +167,10 @@ class ArmParameters:
     beta: float = 100.0
     noise: float = 0.1
     tau_target: float = 40.0
+    # logistic output with thin tails: the boosted field rests at -2 over ~3000 samples, and
+    # the offset nodes sum its output times ramps of up to 60 samples (AbsSigmoid's tails
+    # would add ~0.0025 x 3000 x 30 there; logistic beta 10 adds ~1e-4)
+    target_beta: float = 10.0
     # the recalled location (index memory read-out, ~4 cm across) -5 + 3 stays below threshold
     # until a Reach intention boosts the field by 3 (MODEL.md 2.2 step 3)
     recall_gain: float = 3.0
@@ -184,6 +188,14 @@ class ArmParameters:
     preshape_sigma: float = 1.0
     sensed_amplitude: float = 3.0
     sensed_sigma: float = 0.8  # samples (0.8 cm)
+    # the metric tolerance: offset nodes compare the arm target's centroid with the sensed
+    # end effector along +-rows and +-cols, sum_x f(x) (x - x_ee - tolerance) > 0 being "too
+    # far" whatever the peak's size (a box of +-1 cm: <= 1.45 cm in any direction); the CoS
+    # field alone matches within its peak's radius (~3 cm), too coarse for grasping
+    tolerance: float = 0.01  # m
+    tau_offset: float = 20.0
+    offset_gain: float = 2.0  # per sample of excess x peak mass (~60): far nodes switch hard
+    offset_veto: float = 4.0
     # "the arm has stopped": a motion node fed by the end-effector speed (|dee|/dt, plus the
     # finger speed) in units of stop_speed; on above stop_speed, it vetoes Reach and Close CoS
     tau_motion: float = 20.0

@@ -30,6 +30,7 @@ from .motor.interface import (
     encode_end_effector,
     encode_height,
     encode_motion,
+    encode_offsets,
     gaussian_on_grid,
     motor_command,
 )
@@ -43,7 +44,14 @@ STAND_IN = (
     "the task and role indices are held by a stand-in for the conceptual structure"
 )
 SLOTS = {"target": 0, "reference": 1, "location": 2}  # index-memory slots of the roles
-SENSORS = ("end_effector", "motion", "aperture", "holding")
+SENSORS = (
+    "end_effector",
+    "end_effector_rows",
+    "end_effector_cols",
+    "motion",
+    "aperture",
+    "holding",
+)
 
 
 @dataclass
@@ -153,7 +161,11 @@ def build_transport(
             for b in SEQUENCE
             for kind in ("intention", "cos", "memory")
         ]
-        fields = [motor.outputs["arm_target"].element, motor.outputs["aperture"].element]
+        fields = [
+            motor.outputs["arm_target"].element,
+            motor.outputs["aperture"].element,
+            memory.outputs["memory"].element,
+        ]
         run.recorder = Recorder(arch, [*fields, *nodes], interval=p.record_interval)
     return run
 
@@ -169,6 +181,9 @@ def _sense(run: TransportRun, previous) -> tuple:
         period = run.parameters.control_period / 1000.0
         speed = (np.linalg.norm(ee - previous[0]) + abs(opening - previous[1])) / period
     arch["sensor.end_effector"].value = encode_end_effector(run.grid, p.arm, ee)
+    rows, cols = encode_offsets(run.grid, ee)
+    arch["sensor.end_effector_rows"].value = rows
+    arch["sensor.end_effector_cols"].value = cols
     arch["sensor.motion"].value = encode_motion(p.arm, speed)
     arch["sensor.aperture"].value = encode_aperture(p.gripper, opening)
     arch["sensor.holding"].value = float(obs.holding)

@@ -5,14 +5,19 @@ node ("the arm has stopped") and the two remembered heights (target object, plac
 
 from __future__ import annotations
 
+import numpy as np
+
 from intentio.dft import (
     AbsSigmoid,
     Architecture,
+    ComponentMultiply,
     Convolution,
+    ExpSigmoid,
     GaussKernel,
     NeuralField,
     Projection,
     StaticGain,
+    WeightMatrix,
 )
 
 from ..index_memory import recall_over_indices
@@ -22,14 +27,16 @@ from ..table_grid import TableGrid
 from .eb import Behaviour
 
 
-def _field(arch: Architecture, p: ArmParameters, name: str, sizes, tau: float, kernels=()):
+def _field(
+    arch: Architecture, p: ArmParameters, name: str, sizes, tau: float, kernels=(), sigmoid=None
+):
     return arch.add(
         NeuralField(
             name,
             sizes=sizes,
             tau=tau,
             resting_level=p.resting_level,
-            sigmoid=AbsSigmoid(beta=p.beta),
+            sigmoid=sigmoid or AbsSigmoid(beta=p.beta),
             lateral_kernels=list(kernels),
             input_noise_gain=p.noise,
         )
@@ -60,6 +67,7 @@ def build_arm(
             GaussKernel(p.target_excitation, sigmas=(p.target_excitation_sigma,) * 2),
             GaussKernel(-p.target_inhibition, sigmas=(p.target_inhibition_sigma,) * 2),
         ],
+        sigmoid=ExpSigmoid(beta=p.target_beta),
     )
     cos_field = _field(arch, p, prefix + "cos_field", shape, p.tau_cos_field)
     arch.connect(
@@ -76,6 +84,31 @@ def build_arm(
         )
     for behaviour in stopping:
         arch.connect(motion, behaviour.cos, StaticGain(-p.motion_veto))
+    # offset nodes per axis: [too far on the + side, too far on the - side]
+    tolerance = p.tolerance / grid.resolution
+    offsets = {}
+    for axis in ("rows", "cols"):
+        name = f"{prefix}offset.{axis}"
+        _field(arch, p, name, (2,), p.tau_offset)
+        arch.connect(
+            target,
+            name,
+            Projection((None, None), (), "sum"),
+            WeightMatrix(np.full((2, 1), -p.offset_gain * tolerance), (2,)),
+        )
+        for reach in reaches:
+            arch.connect(
+                name, reach.cos, Projection((None,), (), "max"), StaticGain(-p.offset_veto)
+            )
+        offsets[axis] = InputPort(
+            name,
+            couplings=(
+                ComponentMultiply(target.name),
+                Projection((None, None), (), "sum"),
+                WeightMatrix(np.array([[p.offset_gain], [-p.offset_gain]]), (2,)),
+            ),
+            shape=shape,
+        )
     heights = {}
     for role in ("target", "place"):
         name = f"{prefix}height.{role}"
@@ -92,6 +125,8 @@ def build_arm(
             cos_field.name, couplings=(StaticGain(p.sensed_amplitude),), shape=shape
         ),
         "motion": InputPort(motion.name, couplings=(StaticGain(p.motion_gain),)),
+        "end_effector_rows": offsets["rows"],
+        "end_effector_cols": offsets["cols"],
         "target_height": InputPort(
             heights["target"],
             couplings=(StaticGain(p.height_input_gain),),

@@ -43,6 +43,15 @@ def encode_end_effector(grid: TableGrid, p: ArmParameters, position) -> np.ndarr
     return gaussian_on_grid(grid, float(position[0]), float(position[1]), p.sensed_sigma)
 
 
+def encode_offsets(grid: TableGrid, position) -> tuple[np.ndarray, np.ndarray]:
+    """The sensed end effector as two ramps over the grid, (row - row_ee) and (col - col_ee)
+    in samples: summed against the arm target's output they give its centroid's offset."""
+    row, col = grid.to_samples(float(position[0]), float(position[1]))
+    rows = np.broadcast_to(np.arange(grid.rows, dtype=float)[:, None] - row, grid.shape)
+    cols = np.broadcast_to(np.arange(grid.cols, dtype=float)[None, :] - col, grid.shape)
+    return rows, cols
+
+
 def encode_motion(p: ArmParameters, speed: float) -> float:
     """A speed (m/s, arm and fingers) as the motion node's input: 1 at the stop speed."""
     return float(min(speed / p.stop_speed, p.motion_clip))
