@@ -207,9 +207,11 @@ class ArmParameters:
     # held while the Transport intention is on (-5 + 3 + 3 = +1)
     height_samples: int = 30
     height_range: float = 0.15
-    height_sigma: float = 1.0  # samples of the input Gaussian
+    # a peak of 3-4 samples (-5 + 3 + 4 G > 0 within 1.2 sigma): a one-sample peak would
+    # let noise flip its centroid between samples, 5 mm apart
+    height_sigma: float = 1.5  # samples of the input Gaussian
     tau_height: float = 40.0
-    height_input_gain: float = 3.0
+    height_input_gain: float = 4.0
     height_boost: float = 3.0
     # grasp height = max(grasp_min, grasp_fraction x height - grasp_offset): the world's pads
     # reach below the end-effector site; 0.6 and 1 cm are the world demo's values for boxes
