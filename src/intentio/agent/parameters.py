@@ -264,27 +264,6 @@ class MotorParameters:
     gate_intention_gain: float = 3.0
 
 
-@dataclass(frozen=True)
-class TransportParameters:
-    """The ``intentio agent transport`` runner: motor + index memory (+ relations) in the
-    world, with a labelled perception stand-in that writes the objects' table locations."""
-
-    dt: float = 5.0  # ms Euler step; tau >= 20 ms everywhere (dt / tau <= 0.25)
-    control_period: float = 20.0  # ms, the world's control period: sense, think, command
-    # index slots: the target, the reference, the relational location (where Place reaches)
-    max_objects: int = 3
-    # stand-in perception: each write holds index, location and gate for write_ms, then
-    # leaves settle_ms for the self-sustained peak (index memory tests: 400 ms suffice)
-    write_ms: float = 400.0
-    settle_ms: float = 200.0
-    write_sigma: float = 1.5  # samples: the attended location's blob
-    after_cos_ms: float = 600.0  # watch on after Transport's CoS: the released object settles
-    max_time_ms: float = 30000.0
-    record_interval: float = 50.0  # ms between frames of recording.h5
-    motor: MotorParameters = MotorParameters()
-    index_memory: IndexMemoryParameters = IndexMemoryParameters()
-
-
 # -- relations ------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class RelationParameters:
@@ -363,3 +342,38 @@ class RelationParameters:
                 f"it with the boost (resting {self.resting_level}, transform "
                 f"{self.transform_amplitude}, boost {self.boost_gain})"
             )
+
+
+# -- transport runner (after relations: it composes motor, index memory and relations) -------
+@dataclass(frozen=True)
+class TransportParameters:
+    """The ``intentio agent transport`` runner: motor + index memory + relations in the
+    world, with labelled stand-ins for perception, scene memory and the conceptual structure."""
+
+    dt: float = 5.0  # ms Euler step; tau >= 20 ms everywhere (dt / tau <= 0.25)
+    control_period: float = 20.0  # ms, the world's control period: sense, think, command
+    # index slots: the target, the reference, the relational location (where Place reaches)
+    max_objects: int = 3
+    # stand-in perception: each write holds index, location and gate for write_ms, then
+    # leaves settle_ms for the self-sustained peak. A written peak first grows (400 ms of
+    # writing: ~380 samples) and shrinks to its sustained ~55 samples only over ~1 s; a big
+    # reference peak lifts the relation transform over threshold without Place's boost, so
+    # the write is short and narrow (200 ms, sigma 1: 100 samples, 60 after 400 ms)
+    write_ms: float = 200.0
+    settle_ms: float = 400.0
+    write_sigma: float = 1.0  # samples: the attended location's blob
+    # stand-in search of the relational object: its index is written while ``search`` is on
+    # (-5 + 6 = +1) until ``found`` latches (relation CoS AND search: -5 + 3 + 3; self 6)
+    # and switches it off (-8); found's 100 ms leave the write ~150 ms after the CoS
+    search_tau: float = 20.0
+    search_gain: float = 6.0
+    found_tau: float = 100.0
+    found_gain: float = 3.0
+    found_self: float = 6.0
+    found_inhibition: float = 8.0
+    after_cos_ms: float = 600.0  # watch on after Transport's CoS: the released object settles
+    max_time_ms: float = 30000.0
+    record_interval: float = 50.0  # ms between frames of recording.h5
+    motor: MotorParameters = MotorParameters()
+    index_memory: IndexMemoryParameters = IndexMemoryParameters()
+    relations: RelationParameters = RelationParameters()

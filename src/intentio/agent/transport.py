@@ -5,10 +5,13 @@ Perception and the conceptual structure are **stand-ins** here, labelled ``stand
 stand-in perception writes the target's and the reference's table locations (and heights) from
 the scene file into index memory through its write ports, one after the other, as the visual
 search would; the stand-in conceptual structure holds the Transport task and the role indices.
-The relational location (index slot 2) is written by the relation network when one is built,
-otherwise (``on_top_of`` only) by the stand-in at the reference's location. Everything after
-that is neural: which behaviour runs, where the arm goes, when the gripper closes, when it is
-done. Python only encodes sensors, reads the gated peaks out as commands and records.
+The stand-in conceptual structure also produces the relation concept, the reference's index
+for the relation reader and the relational object's index (slot 2) to be written; the stand-in
+scene memory gives the footprints of the other objects as occupied places. The relation
+network (boosted by Place) selects the place and its CoS writes it into slot 2, which Place's
+Reach recalls. Everything after the stand-ins is neural: which behaviour runs, where the arm
+goes, when the gripper closes, when it is done. Python only encodes sensors, reads the gated
+peaks out as commands and records.
 """
 
 from __future__ import annotations
@@ -18,12 +21,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from intentio.dft import Architecture, ExternalInput, Recorder
-from intentio.plans import action_concepts
+from intentio.dft import (
+    AbsSigmoid,
+    Architecture,
+    ExternalInput,
+    GaussKernel,
+    NeuralField,
+    Recorder,
+    StaticGain,
+    WeightMatrix,
+)
+from intentio.plans import action_concepts, object_concepts
 from intentio.world import Scene, World
 from intentio.world.assets import object_geoms
 
-from .index_memory import IndexMemory, build_index_memory
+from .index_memory import IndexMemory, build_index_memory, recall_over_indices
 from .motor import SEQUENCE, Motor, build_motor
 from .motor.interface import (
     encode_aperture,
@@ -36,12 +48,14 @@ from .motor.interface import (
 )
 from .parameters import TransportParameters
 from .ports import OutputPort, wire
+from .relations import Relations, build_relations, relation_selection, spatial_relation
 from .table_grid import TableGrid
 
 STAND_IN = (
     "stand-in perception: the target's and the reference's table locations and heights are "
     "read from the scene file and written into index memory (as the visual search would); "
-    "the task and role indices are held by a stand-in for the conceptual structure"
+    "the task, relation concept and role indices are held by a stand-in for the conceptual "
+    "structure; the other objects' footprints (from the scene file) stand in for scene memory"
 )
 SLOTS = {"target": 0, "reference": 1, "location": 2}  # index-memory slots of the roles
 SENSORS = (
@@ -64,6 +78,7 @@ class TransportResult:
     objects: dict[str, list[float]] = field(default_factory=dict)
     start_objects: dict[str, list[float]] = field(default_factory=dict)
     place_location: tuple[float, float] | None = None  # read from the arm target
+    selected_location: tuple[float, float] | None = None  # written relational location
     stand_in: str = STAND_IN
 
     def as_json(self) -> dict:
@@ -86,6 +101,7 @@ class TransportRun:
     grid: TableGrid
     motor: Motor
     index_memory: IndexMemory
+    relations: Relations
     target: str
     relation: str
     reference: str
@@ -124,16 +140,15 @@ def build_transport(
             raise ValueError(f"{role} {name!r} is not in the scene; objects: {', '.join(names)}")
     if target == reference:
         raise ValueError("the target and the reference must be different objects")
-    if relation != "on_top_of":
-        raise ValueError(
-            f"relation {relation!r} needs the relation network, which is not built here; "
-            "use on_top_of"
-        )
+    spatial_relation(relation)  # ValueError naming the known relations
     world = World(scene, seed=seed)
     grid = TableGrid.over_table(scene.table.size, 0.01)
     arch = Architecture(dt=p.dt, seed=seed, backend=backend)
-    memory = build_index_memory(arch, grid, p.max_objects, p.index_memory)
+    memory = build_index_memory(
+        arch, grid, p.max_objects, p.index_memory, readers=("reach", "relation")
+    )
     motor = build_motor(arch, grid, p.max_objects, p.motor)
+    relations = build_relations(arch, grid, p.relations)
     n_o = p.max_objects
     stand_ins = {
         "task": (len(action_concepts()),),
@@ -154,7 +169,25 @@ def build_transport(
     wire(arch, memory.outputs["recall.reach"], motor.inputs["recall"])
     wire(arch, motor.outputs["read.target"], memory.inputs["read.reach"])
     wire(arch, motor.outputs["read.reference"], memory.inputs["read.reach"])
-    run = TransportRun(world, arch, grid, motor, memory, target, relation, reference, p)
+    # the relation network: reference recalled through its own reader, Place boosts it, its
+    # CoS writes the selected place into the relational object's slot
+    for name, shape in (("production", (len(object_concepts()),)), ("relative_to", (n_o,))):
+        arch.add(ExternalInput(f"standin.{name}", shape))
+    arch.add(ExternalInput("standin.occupied", grid.shape))
+    wire(arch, OutputPort("standin.production"), relations.inputs["relation"], relation_selection())
+    wire(arch, OutputPort("standin.relative_to"), memory.inputs["read.relation"])
+    wire(arch, OutputPort("standin.occupied"), relations.inputs["occupied"])
+    wire(
+        arch,
+        memory.outputs["recall.relation"],
+        relations.inputs["reference"],
+        recall_over_indices(n_o, grid),
+    )
+    wire(arch, motor.outputs["place_intention"], relations.inputs["boost"])
+    wire(arch, relations.outputs["location"], memory.inputs["location"])
+    wire(arch, relations.outputs["cos"], memory.inputs["gate"])
+    _search_stand_in(arch, p, relations, memory)
+    run = TransportRun(world, arch, grid, motor, memory, relations, target, relation, reference, p)
     if record:
         nodes = [
             getattr(motor.behaviours[b], kind)
@@ -165,6 +198,7 @@ def build_transport(
             motor.outputs["arm_target"].element,
             motor.outputs["aperture"].element,
             memory.outputs["memory"].element,
+            relations.outputs["location"].element,
         ]
         run.recorder = Recorder(arch, [*fields, *nodes], interval=p.record_interval)
     return run
@@ -218,6 +252,57 @@ def _write(run: TransportRun, slot: int, name: str, previous):
     return previous
 
 
+def _search_stand_in(
+    arch: Architecture, p: TransportParameters, relations: Relations, memory: IndexMemory
+) -> None:
+    """Stand-in for the conceptual structure's search of the relational object: ``search``
+    names its index (slot 2) to index memory until the relation CoS has written it
+    (``found`` latches), as the structure moves on after a match. Neural, so that the write
+    lasts as long as the dynamics need, not as long as a script says."""
+    sigmoid = AbsSigmoid(beta=p.motor.behaviour.beta)
+    arch.add(ExternalInput("standin.search_request"))
+    arch.add(NeuralField("standin.search", tau=p.search_tau, sigmoid=sigmoid))
+    arch.add(
+        NeuralField(
+            "standin.found",
+            tau=p.found_tau,
+            sigmoid=sigmoid,
+            lateral_kernels=[GaussKernel(p.found_self, sigmas=())],
+        )
+    )
+    arch.connect("standin.search_request", "standin.search", StaticGain(p.search_gain))
+    arch.connect("standin.found", "standin.search", StaticGain(-p.found_inhibition))
+    arch.connect(relations.outputs["cos"].element, "standin.found", StaticGain(p.found_gain))
+    arch.connect("standin.search", "standin.found", StaticGain(p.found_gain))
+    slot = np.eye(p.max_objects)[SLOTS["location"]][:, None]
+    wire(arch, OutputPort("standin.search"), memory.inputs["index"], WeightMatrix(slot))
+
+
+def _conceptual_stand_in(run: TransportRun) -> None:
+    """What the conceptual structure and scene memory would give: the Transport task comes
+    later; the role indices, the relation concept, the reference's index for the relation
+    reader, the relational object's index to be written, and the occupied places."""
+    arch, p = run.architecture, run.parameters
+    slots = np.eye(p.max_objects)
+    arch["standin.target_index"].value = slots[SLOTS["target"]]
+    arch["standin.reference_index"].value = slots[SLOTS["location"]]
+    arch["standin.relative_to"].value = slots[SLOTS["reference"]]
+    arch["standin.search_request"].value = 1.0
+    concepts = object_concepts()
+    arch["standin.production"].value = np.eye(len(concepts))[concepts.index(run.relation)]
+    occupied = np.zeros(run.grid.shape)
+    rows, cols = np.indices(run.grid.shape)
+    for obj, name in zip(run.world.scene.objects, run.world.scene.names()):
+        # the target is in the hand when Place chooses; the reference is left out because the
+        # relation network gives back only its recalled peak (~4.5 cm across), narrower than a
+        # plate's footprint (14 cm), which would then block on_top_of
+        if name not in (run.target, run.reference):
+            r, c = run.grid.to_samples(*obj.position)
+            radius = obj.footprint_radius / run.grid.resolution
+            occupied = np.maximum(occupied, np.hypot(rows - r, cols - c) <= radius)
+    arch["standin.occupied"].value = occupied
+
+
 def _positions(world: World) -> dict[str, list[float]]:
     return {s.name: [round(float(v), 5) for v in s.position] for s in world.ground_truth()}
 
@@ -232,14 +317,12 @@ def run_transport(run: TransportRun, max_time_ms: float | None = None) -> Transp
     previous = None
     previous = _write(run, SLOTS["target"], run.target, previous)
     previous = _write(run, SLOTS["reference"], run.reference, previous)
-    previous = _write(run, SLOTS["location"], run.reference, previous)  # on_top_of
+    _conceptual_stand_in(run)
     arm = p.motor.arm
     arch["standin.target_height"].value = encode_height(arm, object_height(scene, run.target))
     on_top = run.relation == "on_top_of"
     surface = object_height(scene, run.reference) if on_top else 0.0
     arch["standin.place_height"].value = encode_height(arm, surface)
-    arch["standin.target_index"].value = np.eye(p.max_objects)[SLOTS["target"]]
-    arch["standin.reference_index"].value = np.eye(p.max_objects)[SLOTS["location"]]
     run.world.command(yaw=grasp_yaw(scene, run.target))
     arch["standin.task"].value = np.eye(len(action_concepts()))[
         action_concepts().index("transport")
@@ -250,6 +333,10 @@ def run_transport(run: TransportRun, max_time_ms: float | None = None) -> Transp
     while run.world.time_ms - start < limit:
         previous = _step(run, previous)
         if float(arch[motor.behaviours["place.reach"].intention].output) > 0.5:
+            stored = arch[run.index_memory.outputs["memory"].element].output[SLOTS["location"]]
+            written = run.grid.centroid(stored)
+            if written is not None:
+                result.selected_location = written
             xy = run.grid.centroid(arch[motor.outputs["arm_target"].element].output)
             if xy is not None:
                 result.place_location = xy
