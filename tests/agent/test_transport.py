@@ -1,5 +1,6 @@
-"""Transport in the world: the neural motor behaviours move each graspable shape onto a plate
-(perception is the labelled stand-in of ``agent.transport``; ground truth is read here only,
+"""Transport in the world: the neural motor behaviours and the relation network move each
+graspable shape to each relation of a plate (perception, scene memory and the conceptual
+structure are the labelled stand-ins of ``agent.transport``; ground truth is read here only,
 to judge the result)."""
 
 from __future__ import annotations
@@ -10,8 +11,11 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from intentio.agent.transport import STAND_IN, build_transport, run_transport
+from intentio.agent.motor import SEQUENCE
+from intentio.agent.relations import relation_holds
+from intentio.agent.transport import STAND_IN, build_transport, object_height, run_transport
 from intentio.cli import app
+from intentio.plans import RELATIONS
 from intentio.world import parse_scene_text
 
 SHAPES = ("cube", "block", "sphere", "cylinder", "donut", "banana")
@@ -36,28 +40,21 @@ def upright(world, name: str) -> bool:
     return z_up > 0.9
 
 
-def transport_and_judge(shape: str, backend: str, seed: int = 0):
+def transport_and_judge(shape: str, relation: str, backend: str, seed: int = 0):
     scene = parse_scene_text(scene_text(shape))
     target = f"red_{shape}"
-    run = build_transport(scene, target, "on_top_of", "green_plate", seed, backend=backend)
+    run = build_transport(scene, target, relation, "green_plate", seed, backend=backend)
     result = run_transport(run)
     assert result.done, result.events
-    assert [e["cos"] for e in result.events] == [
-        "grab.reach",
-        "grab.close",
-        "grab",
-        "place.reach",
-        "place.open",
-        "place",
-        "transport",
-    ]
+    assert [e["cos"] for e in result.events] == list(SEQUENCE)
     final = np.array(result.objects[target])
-    selected = np.array(result.place_location)
+    selected = np.array(result.selected_location)
     plate = np.array(result.objects["green_plate"])
-    assert np.linalg.norm(selected - plate[:2]) < 0.01  # on_top_of: the plate's own place
-    assert np.linalg.norm(final[:2] - selected) < 0.02  # where the relation says
-    assert final[2] > 0.012  # on the plate (its top is 12 mm high), not dropped beside it
+    assert relation_holds(relation, selected, plate[:2])  # the relation network's choice
+    assert np.linalg.norm(final[:2] - selected) < 0.02  # the object went there
     assert not run.world.holding()
+    resting = object_height(scene, target) / 2 + (0.012 if relation == "on_top_of" else 0.0)
+    assert abs(final[2] - resting) < 0.006  # lying on its surface: not dropped, not held
     if shape != "sphere":
         assert upright(run.world, target)
     for name, start in result.start_objects.items():
@@ -67,13 +64,16 @@ def transport_and_judge(shape: str, backend: str, seed: int = 0):
 
 
 def test_cube_is_put_on_the_plate(fast_backend):
-    transport_and_judge("cube", fast_backend)
+    transport_and_judge("cube", "on_top_of", fast_backend)
+
+
+CASES = [(s, r) for s in SHAPES for r in RELATIONS if (s, r) != ("cube", "on_top_of")]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("shape", [s for s in SHAPES if s != "cube"])
-def test_each_graspable_shape_is_put_on_the_plate(fast_backend, shape):
-    transport_and_judge(shape, fast_backend)
+@pytest.mark.parametrize("shape, relation", CASES)
+def test_each_graspable_shape_goes_where_each_relation_says(fast_backend, shape, relation):
+    transport_and_judge(shape, relation, fast_backend)
 
 
 @pytest.mark.slow
