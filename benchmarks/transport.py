@@ -34,6 +34,7 @@ from intentio.world.scene import Table, check_scene
 SHAPES = ("cube", "block", "sphere", "cylinder", "donut", "banana")
 DISTRACTORS = ("cube", "cylinder", "sphere", "donut")
 TABLE = (0.6, 0.5)
+EDGE = 0.08  # m: the relation's ideal place keeps this far from the table's edge
 
 
 def _ideal_places(relation: str, plate: np.ndarray) -> list[np.ndarray]:
@@ -76,9 +77,11 @@ def random_case(rng: np.random.Generator) -> tuple[Scene, str, str]:
         except SceneError:
             continue
         plate = np.array(objects[1].position)
+        # 8 cm from the table's edge: the object must fit there, and index memory's peaks
+        # spread along the border when they touch it
         free = any(
-            abs(place[0]) < TABLE[0] / 2 - 0.06
-            and abs(place[1]) < TABLE[1] / 2 - 0.06
+            abs(place[0]) < TABLE[0] / 2 - EDGE
+            and abs(place[1]) < TABLE[1] / 2 - EDGE
             and all(math.dist(place, o.position) > o.footprint_radius + 0.06 for o in objects[2:])
             for place in _ideal_places(relation, plate)
         )

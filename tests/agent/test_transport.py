@@ -27,7 +27,7 @@ def scene_text(shape: str, yaw: float = 20.0) -> str:
 table: {{size: [0.6, 0.5]}}
 objects:
   - {{shape: {shape}, color: red, position: [0.14, 0.12], yaw: {yaw}}}
-  - {{shape: plate, color: green, position: [-0.06, -0.08]}}
+  - {{shape: plate, color: green, position: [0.0, -0.01]}}
   - {{shape: cube, color: blue, position: [0.16, -0.14]}}
   - {{shape: cylinder, color: yellow, position: [-0.15, 0.14]}}
 """

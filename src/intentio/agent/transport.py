@@ -16,24 +16,17 @@ peaks out as commands and records.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from intentio.dft import (
-    AbsSigmoid,
     Architecture,
     ExternalInput,
-    GaussKernel,
-    NeuralField,
     Recorder,
-    StaticGain,
-    WeightMatrix,
 )
 from intentio.plans import action_concepts, object_concepts
 from intentio.world import Scene, World
-from intentio.world.assets import object_geoms
 
 from .index_memory import IndexMemory, build_index_memory, recall_over_indices
 from .motor import SEQUENCE, Motor, build_motor
@@ -50,6 +43,13 @@ from .parameters import TransportParameters
 from .ports import OutputPort, wire
 from .relations import Relations, build_relations, relation_selection, spatial_relation
 from .table_grid import TableGrid
+from .transport_stand_ins import (
+    SLOTS,
+    add_search_stand_in,
+    grasp_yaw,
+    object_height,
+    set_conceptual_stand_in,
+)
 
 STAND_IN = (
     "stand-in perception: the target's and the reference's table locations and heights are "
@@ -57,7 +57,6 @@ STAND_IN = (
     "the task, relation concept and role indices are held by a stand-in for the conceptual "
     "structure; the other objects' footprints (from the scene file) stand in for scene memory"
 )
-SLOTS = {"target": 0, "reference": 1, "location": 2}  # index-memory slots of the roles
 SENSORS = (
     "end_effector",
     "end_effector_rows",
@@ -107,19 +106,6 @@ class TransportRun:
     reference: str
     parameters: TransportParameters
     recorder: Recorder | None = None
-
-
-def object_height(scene: Scene, name: str) -> float:
-    """Height (m) of a scene object as it rests on the table."""
-    obj = scene.objects[scene.names().index(name)]
-    return 2.0 * object_geoms(obj, "1 1 1 1")[1]
-
-
-def grasp_yaw(scene: Scene, name: str) -> float:
-    """Stand-in for a perceived orientation: the gripper closes across the narrow side."""
-    obj = scene.objects[scene.names().index(name)]
-    yaw = math.radians(obj.yaw)
-    return yaw + math.pi / 2 if obj.shape in ("block", "banana") else yaw
 
 
 def build_transport(
@@ -186,7 +172,7 @@ def build_transport(
     wire(arch, motor.outputs["place_intention"], relations.inputs["boost"])
     wire(arch, relations.outputs["location"], memory.inputs["location"])
     wire(arch, relations.outputs["cos"], memory.inputs["gate"])
-    _search_stand_in(arch, p, relations, memory)
+    add_search_stand_in(arch, p, relations, memory)
     run = TransportRun(world, arch, grid, motor, memory, relations, target, relation, reference, p)
     if record:
         nodes = [
@@ -252,57 +238,6 @@ def _write(run: TransportRun, slot: int, name: str, previous):
     return previous
 
 
-def _search_stand_in(
-    arch: Architecture, p: TransportParameters, relations: Relations, memory: IndexMemory
-) -> None:
-    """Stand-in for the conceptual structure's search of the relational object: ``search``
-    names its index (slot 2) to index memory until the relation CoS has written it
-    (``found`` latches), as the structure moves on after a match. Neural, so that the write
-    lasts as long as the dynamics need, not as long as a script says."""
-    sigmoid = AbsSigmoid(beta=p.motor.behaviour.beta)
-    arch.add(ExternalInput("standin.search_request"))
-    arch.add(NeuralField("standin.search", tau=p.search_tau, sigmoid=sigmoid))
-    arch.add(
-        NeuralField(
-            "standin.found",
-            tau=p.found_tau,
-            sigmoid=sigmoid,
-            lateral_kernels=[GaussKernel(p.found_self, sigmas=())],
-        )
-    )
-    arch.connect("standin.search_request", "standin.search", StaticGain(p.search_gain))
-    arch.connect("standin.found", "standin.search", StaticGain(-p.found_inhibition))
-    arch.connect(relations.outputs["cos"].element, "standin.found", StaticGain(p.found_gain))
-    arch.connect("standin.search", "standin.found", StaticGain(p.found_gain))
-    slot = np.eye(p.max_objects)[SLOTS["location"]][:, None]
-    wire(arch, OutputPort("standin.search"), memory.inputs["index"], WeightMatrix(slot))
-
-
-def _conceptual_stand_in(run: TransportRun) -> None:
-    """What the conceptual structure and scene memory would give: the Transport task comes
-    later; the role indices, the relation concept, the reference's index for the relation
-    reader, the relational object's index to be written, and the occupied places."""
-    arch, p = run.architecture, run.parameters
-    slots = np.eye(p.max_objects)
-    arch["standin.target_index"].value = slots[SLOTS["target"]]
-    arch["standin.reference_index"].value = slots[SLOTS["location"]]
-    arch["standin.relative_to"].value = slots[SLOTS["reference"]]
-    arch["standin.search_request"].value = 1.0
-    concepts = object_concepts()
-    arch["standin.production"].value = np.eye(len(concepts))[concepts.index(run.relation)]
-    occupied = np.zeros(run.grid.shape)
-    rows, cols = np.indices(run.grid.shape)
-    for obj, name in zip(run.world.scene.objects, run.world.scene.names()):
-        # the target is in the hand when Place chooses; the reference is left out because the
-        # relation network gives back only its recalled peak (~4.5 cm across), narrower than a
-        # plate's footprint (14 cm), which would then block on_top_of
-        if name not in (run.target, run.reference):
-            r, c = run.grid.to_samples(*obj.position)
-            radius = obj.footprint_radius / run.grid.resolution
-            occupied = np.maximum(occupied, np.hypot(rows - r, cols - c) <= radius)
-    arch["standin.occupied"].value = occupied
-
-
 def _positions(world: World) -> dict[str, list[float]]:
     return {s.name: [round(float(v), 5) for v in s.position] for s in world.ground_truth()}
 
@@ -317,7 +252,7 @@ def run_transport(run: TransportRun, max_time_ms: float | None = None) -> Transp
     previous = None
     previous = _write(run, SLOTS["target"], run.target, previous)
     previous = _write(run, SLOTS["reference"], run.reference, previous)
-    _conceptual_stand_in(run)
+    set_conceptual_stand_in(arch, scene, run.grid, run.target, run.relation, run.reference)
     arm = p.motor.arm
     arch["standin.target_height"].value = encode_height(arm, object_height(scene, run.target))
     on_top = run.relation == "on_top_of"

@@ -82,7 +82,6 @@ def agent_transport(
 
 def _write_outputs(run, out: Path) -> None:
     from intentio.agent.motor import SEQUENCE
-    from intentio.agent.transport import SLOTS
     from intentio.viz.transport import plot_transport
 
     recorder = run.recorder
@@ -92,7 +91,6 @@ def _write_outputs(run, out: Path) -> None:
         recorder.recording(),
         out / "figures" / "transport.png",
         motor.outputs["arm_target"].element,
-        run.index_memory.outputs["memory"].element,
+        run.relations.outputs["location"].element,
         {b: motor.behaviours[b].prefix for b in SEQUENCE},
-        location_slot=SLOTS["location"],
     )

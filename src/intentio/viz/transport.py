@@ -19,33 +19,30 @@ def plot_transport(
     arm_target: str,
     location: str,
     behaviours: dict[str, str],
-    location_slot: int | None = None,
 ) -> Path:
-    """Arm target (max over time), the location field (last frame; ``location_slot`` picks a
-    slice of a 3-D field) and each behaviour's intention / CoS-memory nodes over time."""
+    """Arm target and relational location field (each the max over time: every place the
+    arm was sent to, the place that was chosen) and each behaviour's intention / CoS-memory
+    nodes over time."""
     figure = plt.figure(figsize=(12, 7))
     grid = figure.add_gridspec(2, 2, height_ratios=(1, 1.1))
     times = recording.times
     for column, (name, title) in enumerate(
-        ((arm_target, "arm target (max over time)"), (location, "location (last frame)"))
+        ((arm_target, "arm target"), (location, "relational location"))
     ):
         ax = figure.add_subplot(grid[0, column])
-        data = recording[name]
-        frame = data.max(axis=0) if column == 0 else data[-1]
-        if location_slot is not None and column == 1:
-            frame = frame[location_slot]
+        frame = recording[name].max(axis=0)
         image = ax.imshow(frame, origin="lower", cmap="viridis", aspect="equal")
         figure.colorbar(image, ax=ax)
-        ax.set_title(f"{title}\n{name}", fontsize=9)
+        ax.set_title(f"{title} (max over time)\n{name}", fontsize=9)
         ax.set_xlabel("y sample (robot's left ->)")
         ax.set_ylabel("x sample (away from robot ->)")
     ax = figure.add_subplot(grid[1, :])
-    for offset, prefix in enumerate(behaviours.values()):
+    for offset, prefix in enumerate(reversed(behaviours.values())):
         for kind, style in (("intention", "-"), ("cos_memory", "--")):
             trace = recording[prefix + kind]
             ax.plot(times, np.clip(trace, -6, 6) / 12 + offset, style, lw=1)
         ax.axhline(offset, color="grey", lw=0.3)
-    ax.set_yticks(range(len(behaviours)), list(behaviours))
+    ax.set_yticks(range(len(behaviours)), list(reversed(behaviours)))
     ax.set_xlabel("time [ms]  (solid: intention, dashed: CoS memory; line = threshold)")
     ax.set_title("elementary behaviours")
     figure.tight_layout()

@@ -1,0 +1,102 @@
+"""Labelled stand-ins of ``intentio agent transport`` for what other sub-networks will give:
+perception (object heights and grasp orientation from the scene file), scene memory (the
+occupied places) and the conceptual structure (role indices, the relation concept, the search
+of the relational object). Nothing here reads the world's ground truth.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from intentio.dft import (
+    AbsSigmoid,
+    Architecture,
+    ExternalInput,
+    GaussKernel,
+    NeuralField,
+    StaticGain,
+    WeightMatrix,
+)
+from intentio.plans import object_concepts
+from intentio.world import Scene
+from intentio.world.assets import object_geoms
+
+from .index_memory import IndexMemory
+from .parameters import TransportParameters
+from .ports import OutputPort, wire
+from .relations import Relations
+from .table_grid import TableGrid
+
+SLOTS = {"target": 0, "reference": 1, "location": 2}  # index-memory slots of the roles
+
+
+def object_height(scene: Scene, name: str) -> float:
+    """Stand-in for the attended height: a scene object's height (m) as it rests."""
+    obj = scene.objects[scene.names().index(name)]
+    return 2.0 * object_geoms(obj, "1 1 1 1")[1]
+
+
+def grasp_yaw(scene: Scene, name: str) -> float:
+    """Stand-in for a perceived orientation: the gripper closes across the narrow side."""
+    obj = scene.objects[scene.names().index(name)]
+    yaw = math.radians(obj.yaw)
+    return yaw + math.pi / 2 if obj.shape in ("block", "banana") else yaw
+
+
+def occupied_places(scene: Scene, grid: TableGrid, free: tuple[str, ...]) -> np.ndarray:
+    """Stand-in for scene memory: the footprints of the objects not named in ``free``."""
+    occupied = np.zeros(grid.shape)
+    rows, cols = np.indices(grid.shape)
+    for obj, name in zip(scene.objects, scene.names()):
+        if name not in free:
+            r, c = grid.to_samples(*obj.position)
+            radius = obj.footprint_radius / grid.resolution
+            occupied = np.maximum(occupied, np.hypot(rows - r, cols - c) <= radius)
+    return occupied
+
+
+def add_search_stand_in(
+    arch: Architecture, p: TransportParameters, relations: Relations, memory: IndexMemory
+) -> None:
+    """Stand-in for the conceptual structure's search of the relational object: ``search``
+    names its index (slot 2) to index memory until the relation CoS has written it
+    (``found`` latches), as the structure moves on after a match. Neural, so that the write
+    lasts as long as the dynamics need, not as long as a script says."""
+    sigmoid = AbsSigmoid(beta=p.motor.behaviour.beta)
+    arch.add(ExternalInput("standin.search_request"))
+    arch.add(NeuralField("standin.search", tau=p.search_tau, sigmoid=sigmoid))
+    arch.add(
+        NeuralField(
+            "standin.found",
+            tau=p.found_tau,
+            sigmoid=sigmoid,
+            lateral_kernels=[GaussKernel(p.found_self, sigmas=())],
+        )
+    )
+    arch.connect("standin.search_request", "standin.search", StaticGain(p.search_gain))
+    arch.connect("standin.found", "standin.search", StaticGain(-p.found_inhibition))
+    arch.connect(relations.outputs["cos"].element, "standin.found", StaticGain(p.found_gain))
+    arch.connect("standin.search", "standin.found", StaticGain(p.found_gain))
+    slot = np.eye(p.max_objects)[SLOTS["location"]][:, None]
+    wire(arch, OutputPort("standin.search"), memory.inputs["index"], WeightMatrix(slot))
+
+
+def set_conceptual_stand_in(
+    arch: Architecture, scene: Scene, grid: TableGrid, target: str, relation: str, reference: str
+) -> None:
+    """What the conceptual structure and scene memory would give once both objects are
+    found: the role indices, the relation concept, the reference's index for the relation
+    reader, the search of the relational object, and the occupied places. The target is in
+    the hand when Place chooses; the reference is left free too, because the relation network
+    gives back only its recalled peak (~4.5 cm across), narrower than a plate (14 cm), whose
+    rim would then block ``on_top_of``."""
+    slots = np.eye(len(arch["standin.target_index"].value))
+    arch["standin.target_index"].value = slots[SLOTS["target"]]
+    arch["standin.reference_index"].value = slots[SLOTS["location"]]
+    arch["standin.relative_to"].value = slots[SLOTS["reference"]]
+    arch["standin.search_request"].value = 1.0
+    concepts = object_concepts()
+    arch["standin.production"].value = np.eye(len(concepts))[concepts.index(relation)]
+    arch["standin.occupied"].value = occupied_places(scene, grid, (target, reference))
