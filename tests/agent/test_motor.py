@@ -360,3 +360,14 @@ def test_close_is_not_done_while_nothing_is_held(fast_backend):
     order, _, body, _ = _perform(fast_backend, holds=False)
     assert order == ["grab.reach"]  # closed on nothing: Grab never completes, Place never runs
     assert body.gripper == "closed"
+
+
+def test_two_motors_coexist_under_their_prefixes_and_rest_without_input(fast_backend):
+    arch = Architecture(dt=5.0, seed=1, backend=fast_backend)
+    for prefix in ("left.", "right."):
+        motor = build_motor(arch, GRID, N_O, prefix=prefix)
+        ports = [*motor.inputs.values(), *motor.outputs.values()]
+        assert all(port.element.startswith(prefix) for port in ports)
+    assert all(name.startswith(("left.", "right.")) for name in arch.elements)
+    arch.run(duration=500.0)
+    assert max(float(e.output.max()) for e in arch.elements.values()) < 0.5

@@ -13,7 +13,8 @@ Input ports
     ``task`` (C_A, the conceptual structure's ``action``: its Transport node is the task),
     ``target_index`` / ``reference_index`` (N_O, the conceptual structure's ``target`` /
     ``reference``), ``recall`` (N_O x rows x cols, index memory's ``recall.reach``),
-    ``end_effector`` (rows x cols), ``motion`` (0-D), ``aperture`` (gripper samples),
+    ``end_effector`` (rows x cols), ``end_effector_rows`` / ``end_effector_cols`` (rows x
+    cols ramps for the offset nodes), ``motion`` (0-D), ``aperture`` (gripper samples),
     ``holding`` (0-D) — sensor encodings from :mod:`.interface` —, ``target_height`` /
     ``place_height`` (height samples; perception's attended height, or a stand-in).
 
