@@ -1,17 +1,17 @@
-"""One transport in the world: the motor behaviours and index memory (and, when built, the
-relational location network) coupled to the simulated arm.
+"""One transport in the world: the motor behaviours, index memory and the relation network
+coupled to the simulated arm.
 
-Perception and the conceptual structure are **stand-ins** here, labelled ``standin.*``: the
-stand-in perception writes the target's and the reference's table locations (and heights) from
-the scene file into index memory through its write ports, one after the other, as the visual
-search would; the stand-in conceptual structure holds the Transport task and the role indices.
-The stand-in conceptual structure also produces the relation concept, the reference's index
-for the relation reader and the relational object's index (slot 2) to be written; the stand-in
-scene memory gives the footprints of the other objects as occupied places. The relation
-network (boosted by Place) selects the place and its CoS writes it into slot 2, which Place's
-Reach recalls. Everything after the stand-ins is neural: which behaviour runs, where the arm
-goes, when the gripper closes, when it is done. Python only encodes sensors, reads the gated
-peaks out as commands and records.
+Perception, scene memory and the conceptual structure are **stand-ins** here, labelled
+``standin.*`` (:mod:`.transport_stand_ins`): the stand-in perception writes the target's and
+the reference's table locations (and heights) from the scene file into index memory through
+its write ports, one after the other, as the visual search would; the stand-in conceptual
+structure holds the Transport task, the role indices, the relation concept, the reference's
+index for the relation reader and the search of the relational object (slot 2); the stand-in
+scene memory gives the other objects' footprints as occupied places. The relation network
+(boosted by Place) selects the place and its CoS writes it into slot 2, which Place's Reach
+recalls. Everything after the stand-ins is neural: which behaviour runs, where the arm goes,
+when the gripper closes, when it is done. Python only encodes sensors, reads the gated peaks
+out as commands and records.
 """
 
 from __future__ import annotations
