@@ -30,15 +30,7 @@ from intentio.world import Scene, World
 
 from .index_memory import IndexMemory, build_index_memory, recall_over_indices
 from .motor import SEQUENCE, Motor, build_motor
-from .motor.interface import (
-    encode_aperture,
-    encode_end_effector,
-    encode_height,
-    encode_motion,
-    encode_offsets,
-    gaussian_on_grid,
-    motor_command,
-)
+from .motor.interface import encode_body, encode_height, gaussian_on_grid, motor_command
 from .parameters import TransportParameters
 from .ports import OutputPort, wire
 from .relations import Relations, build_relations, relation_selection, spatial_relation
@@ -193,20 +185,11 @@ def build_transport(
 def _sense(run: TransportRun, previous) -> tuple:
     """Encode the body's state into the sensor inputs; return it for the next speed."""
     obs = run.world.observe(images=False)
-    arch, p = run.architecture, run.parameters.motor
     ee, opening = obs.ee_position, obs.gripper_opening
-    if previous is None:
-        speed = 0.0
-    else:
-        period = run.parameters.control_period / 1000.0
-        speed = (np.linalg.norm(ee - previous[0]) + abs(opening - previous[1])) / period
-    arch["sensor.end_effector"].value = encode_end_effector(run.grid, p.arm, ee)
-    rows, cols = encode_offsets(run.grid, ee)
-    arch["sensor.end_effector_rows"].value = rows
-    arch["sensor.end_effector_cols"].value = cols
-    arch["sensor.motion"].value = encode_motion(p.arm, speed)
-    arch["sensor.aperture"].value = encode_aperture(p.gripper, opening)
-    arch["sensor.holding"].value = float(obs.holding)
+    p = run.parameters
+    values = encode_body(run.grid, p.motor, ee, opening, obs.holding, previous, p.control_period)
+    for name, value in values.items():
+        run.architecture[f"sensor.{name}"].value = value
     return ee, opening
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from intentio.dft import Architecture
 
-from ..parameters import ArmParameters, GripperParameters
+from ..parameters import ArmParameters, GripperParameters, MotorParameters
 from ..table_grid import TableGrid
 from . import Motor
 
@@ -70,6 +70,34 @@ def encode_height(p: ArmParameters, height: float) -> np.ndarray:
     sample = height / p.height_range * p.height_samples - 0.5
     x = np.arange(p.height_samples)
     return np.exp(-0.5 * ((x - sample) / p.height_sigma) ** 2)
+
+
+def encode_body(
+    grid: TableGrid,
+    p: MotorParameters,
+    ee_position,
+    opening: float,
+    holding: bool,
+    previous: tuple[np.ndarray, float] | None,
+    period_ms: float,
+) -> dict[str, np.ndarray | float]:
+    """All sensor inputs of the motor sub-network, by input port name, from the body's state
+    (end effector m, gripper opening m, holding flag) and its state one control period ago
+    (None at the start: no motion)."""
+    ee = np.asarray(ee_position, float)
+    speed = 0.0
+    if previous is not None:
+        moved = np.linalg.norm(ee - previous[0]) + abs(opening - previous[1])
+        speed = float(moved) / (period_ms / 1000.0)
+    rows, cols = encode_offsets(grid, ee)
+    return {
+        "end_effector": encode_end_effector(grid, p.arm, ee),
+        "end_effector_rows": rows,
+        "end_effector_cols": cols,
+        "motion": encode_motion(p.arm, speed),
+        "aperture": encode_aperture(p.gripper, opening),
+        "holding": float(holding),
+    }
 
 
 def decode_height(p: ArmParameters, output: np.ndarray) -> float | None:
