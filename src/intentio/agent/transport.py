@@ -25,7 +25,7 @@ from intentio.dft import (
     ExternalInput,
     Recorder,
 )
-from intentio.plans import action_concepts, object_concepts
+from intentio.plans import action_concepts
 from intentio.world import Scene, World
 
 from .index_memory import IndexMemory, build_index_memory, recall_over_indices
@@ -33,7 +33,7 @@ from .motor import SEQUENCE, Motor, build_motor
 from .motor.interface import encode_body, encode_height, gaussian_on_grid, motor_command
 from .parameters import TransportParameters
 from .ports import OutputPort, wire
-from .relations import Relations, build_relations, relation_selection, spatial_relation
+from .relations import Relations, build_relations, spatial_relation
 from .table_grid import TableGrid
 from .transport_stand_ins import (
     SLOTS,
@@ -149,10 +149,8 @@ def build_transport(
     wire(arch, motor.outputs["read.reference"], memory.inputs["read.reach"])
     # the relation network: reference recalled through its own reader, Place boosts it, its
     # CoS writes the selected place into the relational object's slot
-    for name, shape in (("production", (len(object_concepts()),)), ("relative_to", (n_o,))):
-        arch.add(ExternalInput(f"standin.{name}", shape))
+    arch.add(ExternalInput("standin.relative_to", (n_o,)))
     arch.add(ExternalInput("standin.occupied", grid.shape))
-    wire(arch, OutputPort("standin.production"), relations.inputs["relation"], relation_selection())
     wire(arch, OutputPort("standin.relative_to"), memory.inputs["read.relation"])
     wire(arch, OutputPort("standin.occupied"), relations.inputs["occupied"])
     wire(
@@ -164,7 +162,7 @@ def build_transport(
     wire(arch, motor.outputs["place_intention"], relations.inputs["boost"])
     wire(arch, relations.outputs["location"], memory.inputs["location"])
     wire(arch, relations.outputs["cos"], memory.inputs["gate"])
-    add_search_stand_in(arch, p, relations, memory)
+    add_search_stand_in(arch, p, relations, memory, relation)
     run = TransportRun(world, arch, grid, motor, memory, relations, target, relation, reference, p)
     if record:
         nodes = [
@@ -235,7 +233,7 @@ def run_transport(run: TransportRun, max_time_ms: float | None = None) -> Transp
     previous = None
     previous = _write(run, SLOTS["target"], run.target, previous)
     previous = _write(run, SLOTS["reference"], run.reference, previous)
-    set_conceptual_stand_in(arch, scene, run.grid, run.target, run.relation, run.reference)
+    set_conceptual_stand_in(arch, scene, run.grid, run.target, run.reference)
     arm = p.motor.arm
     arch["standin.target_height"].value = encode_height(arm, object_height(scene, run.target))
     on_top = run.relation == "on_top_of"

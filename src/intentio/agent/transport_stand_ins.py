@@ -19,7 +19,6 @@ from intentio.dft import (
     StaticGain,
     WeightMatrix,
 )
-from intentio.plans import object_concepts
 from intentio.world import Scene
 from intentio.world.assets import object_geoms
 
@@ -58,12 +57,19 @@ def occupied_places(scene: Scene, grid: TableGrid, free: tuple[str, ...]) -> np.
 
 
 def add_search_stand_in(
-    arch: Architecture, p: TransportParameters, relations: Relations, memory: IndexMemory
+    arch: Architecture,
+    p: TransportParameters,
+    relations: Relations,
+    memory: IndexMemory,
+    relation: str,
 ) -> None:
-    """Stand-in for the conceptual structure's search of the relational object: ``search``
-    names its index (slot 2) to index memory until the relation CoS has written it
-    (``found`` latches), as the structure moves on after a match. Neural, so that the write
-    lasts as long as the dynamics need, not as long as a script says."""
+    """Stand-in for the conceptual structure's search of the relational object: while
+    ``search`` is on it produces the object's relation concept (which selects the template)
+    and names its index (slot 2) to index memory; the relation CoS and the search switch
+    ``found`` on, which latches and ends the search, as the structure moves on after a
+    match. The relation concept then goes off, the location peak decays and the written place
+    stays in slot 2 (a concept left on would drag it: ``next_to``'s ring lets the location
+    peak wander). Neural, so that the write lasts as long as the dynamics need."""
     sigmoid = AbsSigmoid(beta=p.motor.behaviour.beta)
     arch.add(ExternalInput("standin.search_request"))
     arch.add(NeuralField("standin.search", tau=p.search_tau, sigmoid=sigmoid))
@@ -81,14 +87,16 @@ def add_search_stand_in(
     arch.connect("standin.search", "standin.found", StaticGain(p.found_gain))
     slot = np.eye(p.max_objects)[SLOTS["location"]][:, None]
     wire(arch, OutputPort("standin.search"), memory.inputs["index"], WeightMatrix(slot))
+    concept = np.eye(len(relations.relations))[relations.relations.index(relation)][:, None]
+    wire(arch, OutputPort("standin.search"), relations.inputs["relation"], WeightMatrix(concept))
 
 
 def set_conceptual_stand_in(
-    arch: Architecture, scene: Scene, grid: TableGrid, target: str, relation: str, reference: str
+    arch: Architecture, scene: Scene, grid: TableGrid, target: str, reference: str
 ) -> None:
     """What the conceptual structure and scene memory would give once both objects are
-    found: the role indices, the relation concept, the reference's index for the relation
-    reader, the search of the relational object, and the occupied places. The target is in
+    found: the role indices, the reference's index for the relation reader, the search of
+    the relational object, and the occupied places. The target is in
     the hand when Place chooses; the reference is left free too, because the relation network
     gives back only its recalled peak (~4.5 cm across), narrower than a plate (14 cm), whose
     rim would then block ``on_top_of``."""
@@ -97,6 +105,4 @@ def set_conceptual_stand_in(
     arch["standin.reference_index"].value = slots[SLOTS["location"]]
     arch["standin.relative_to"].value = slots[SLOTS["reference"]]
     arch["standin.search_request"].value = 1.0
-    concepts = object_concepts()
-    arch["standin.production"].value = np.eye(len(concepts))[concepts.index(relation)]
     arch["standin.occupied"].value = occupied_places(scene, grid, (target, reference))
