@@ -3,7 +3,8 @@ per transport, wall time per simulated second; and the motor sub-network's own c
 
 Run: ``python benchmarks/transport.py [--cases 30] [--seed 0]``. Each case is a random table
 (the target of a random graspable shape, a green plate as the reference, two distractors),
-laid out so that the relation's ideal place lies on the table and is free; ``intentio agent
+laid out so that the relation's ideal place lies on the table and is free and the open
+fingers can descend beside the target without landing on a neighbour; ``intentio agent
 transport``'s runner (labelled stand-in perception) moves the target. A case succeeds when
 Transport's CoS fired, the target lies where the relation says (``relations.relation_holds``
 from ground truth) within 2 cm of the written relational location, upright, not held, and no
@@ -25,6 +26,7 @@ from intentio.agent.ports import OutputPort, wire
 from intentio.agent.relations import RELATION_TABLE, relation_holds
 from intentio.agent.table_grid import TableGrid
 from intentio.agent.transport import build_transport, run_transport
+from intentio.agent.transport_stand_ins import finger_clearance, grasp_yaw
 from intentio.dft import Architecture, ExternalInput
 from intentio.dft.numba_stepper import numba_available
 from intentio.plans import RELATIONS
@@ -85,7 +87,9 @@ def random_case(rng: np.random.Generator) -> tuple[Scene, str, str]:
             and all(math.dist(place, o.position) > o.footprint_radius + 0.06 for o in objects[2:])
             for place in _ideal_places(relation, plate)
         )
-        if free:
+        # the target must be graspable: some grasp yaw keeps the open fingers off the others
+        yaw = grasp_yaw(scene, "red_" + shape)
+        if free and finger_clearance(scene, "red_" + shape, yaw) > 0:
             return scene, shape, relation
 
 

@@ -371,6 +371,12 @@ class TransportParameters:
     found_gain: float = 3.0
     found_self: float = 6.0
     found_inhibition: float = 8.0
+    # stand-in grasp orientation: an open finger pad's centre lies 5.5 + 0.6 cm from the
+    # grasp point (the world's gripper), 1.3 cm around it; 3 cm of clearance is enough,
+    # beyond that the yaw nearest the object's own wins
+    finger_reach: float = 0.061
+    pad_radius: float = 0.013
+    enough_clearance: float = 0.03
     after_cos_ms: float = 600.0  # watch on after Transport's CoS: the released object settles
     max_time_ms: float = 30000.0
     record_interval: float = 50.0  # ms between frames of recording.h5

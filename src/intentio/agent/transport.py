@@ -239,7 +239,7 @@ def run_transport(run: TransportRun, max_time_ms: float | None = None) -> Transp
     on_top = run.relation == "on_top_of"
     surface = object_height(scene, run.reference) if on_top else 0.0
     arch["standin.place_height"].value = encode_height(arm, surface)
-    run.world.command(yaw=grasp_yaw(scene, run.target))
+    run.world.command(yaw=grasp_yaw(scene, run.target, p))
     arch["standin.task"].value = np.eye(len(action_concepts()))[
         action_concepts().index("transport")
     ]

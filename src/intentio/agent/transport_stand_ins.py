@@ -37,11 +37,52 @@ def object_height(scene: Scene, name: str) -> float:
     return 2.0 * object_geoms(obj, "1 1 1 1")[1]
 
 
-def grasp_yaw(scene: Scene, name: str) -> float:
-    """Stand-in for a perceived orientation: the gripper closes across the narrow side."""
+# the yaws that grasp a shape across a narrow side, as offsets from its own yaw (rad), and
+# the step between them: round shapes any way, a cube on either pair of faces
+GRASP_YAWS: dict[str, tuple[float, float]] = {
+    "cube": (0.0, math.pi / 2),
+    "block": (math.pi / 2, math.pi),
+    "banana": (math.pi / 2, math.pi),
+    "sphere": (0.0, math.pi / 12),
+    "cylinder": (0.0, math.pi / 12),
+    "donut": (0.0, math.pi / 12),
+    "plate": (0.0, math.pi / 12),
+}
+
+
+def finger_clearance(
+    scene: Scene, name: str, yaw: float, p: TransportParameters | None = None
+) -> float:
+    """Smallest gap (m) between the open fingers, descending at ``yaw`` onto object
+    ``name``, and the footprints of the other objects (negative: a finger lands on one)."""
+    p = p or TransportParameters()
+    names = scene.names()
+    centre = np.asarray(scene.objects[names.index(name)].position)
+    axis = np.array([math.cos(yaw), math.sin(yaw)]) * p.finger_reach
+    gaps = [
+        math.dist(pad, o.position) - o.footprint_radius - p.pad_radius
+        for pad in (centre + axis, centre - axis)
+        for o, n in zip(scene.objects, names)
+        if n != name
+    ]
+    return min(gaps, default=math.inf)
+
+
+def grasp_yaw(scene: Scene, name: str, p: TransportParameters | None = None) -> float:
+    """Stand-in for a perceived grasp orientation: of the yaws that close the gripper across
+    a narrow side of the object, the one whose open fingers keep farthest from the other
+    objects (up to ``enough_clearance``; then the one nearest the object's own yaw)."""
+    p = p or TransportParameters()
     obj = scene.objects[scene.names().index(name)]
-    yaw = math.radians(obj.yaw)
-    return yaw + math.pi / 2 if obj.shape in ("block", "banana") else yaw
+    offset, step = GRASP_YAWS[obj.shape]
+    base = math.radians(obj.yaw) + offset
+    candidates = [base + k * step for k in range(round(math.pi / step))]
+
+    def preference(yaw: float) -> tuple[float, float]:
+        return min(finger_clearance(scene, name, yaw, p), p.enough_clearance), -abs(yaw - base)
+
+    best = max(candidates, key=preference)
+    return (best + math.pi / 2) % math.pi - math.pi / 2  # the gripper is symmetric: near 0
 
 
 def occupied_places(scene: Scene, grid: TableGrid, free: tuple[str, ...]) -> np.ndarray:
