@@ -26,7 +26,9 @@ def agent_transport(
     relation: str = typer.Option(..., help="Where to put it: a relation concept, e.g. on_top_of."),
     reference: str = typer.Option(..., help="The object the relation is relative to."),
     seed: int = typer.Option(0, help="Seed of the neural noise."),
-    max_time: float = typer.Option(30000.0, "--max-time", help="Simulated ms for the transport."),
+    max_time: float = typer.Option(
+        30000.0, "--max-time", help="Simulated ms for the transport (after the stand-in writes)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     out: Path | None = typer.Option(None, help="Write recording.h5 and figures/ here."),
     backend: str = typer.Option("auto", help="numpy, numba or auto."),
