@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from intentio.agent.events import read_events
 from intentio.agent.motor import SEQUENCE
 from intentio.agent.relations import relation_holds
 from intentio.agent.transport import STAND_IN, build_transport, object_height, run_transport
@@ -90,6 +91,8 @@ def test_cli_json_reports_events_positions_and_the_stand_in(tmp_path):
     assert set(record["objects"]) == {"red_cube", "green_plate", "blue_cube", "yellow_cylinder"}
     assert (out / "recording.h5").stat().st_size > 0
     assert (out / "figures" / "transport.png").stat().st_size > 0
+    logged = [e["name"] for e in read_events(out / "events.jsonl") if e["event"] == "cos"]
+    assert logged == list(SEQUENCE)
     # too little time: Transport's CoS cannot fire, exit 1
     result = runner.invoke(app, [*args, "--reference", "green_plate", "--max-time", "500"])
     assert result.exit_code == 1 and "NOT done" in result.output

@@ -28,6 +28,7 @@ from intentio.dft import (
 from intentio.plans import action_concepts
 from intentio.world import Scene, World
 
+from .events import EventLog, Probe
 from .index_memory import IndexMemory, build_index_memory, recall_over_indices
 from .motor import SEQUENCE, Motor, build_motor
 from .motor.interface import encode_body, encode_height, gaussian_on_grid, motor_command
@@ -71,6 +72,7 @@ class TransportResult:
     place_location: tuple[float, float] | None = None  # read from the arm target
     selected_location: tuple[float, float] | None = None  # written relational location
     stand_in: str = STAND_IN
+    log: EventLog = field(default_factory=EventLog)  # the same CoS events, absolute times
 
     def as_json(self) -> dict:
         """The record printed by ``intentio agent transport --json``."""
@@ -244,7 +246,7 @@ def run_transport(run: TransportRun, max_time_ms: float | None = None) -> Transp
         action_concepts().index("transport")
     ]
     start = run.world.time_ms
-    was_on = {b: False for b in SEQUENCE}
+    probes = [Probe("cos", motor.behaviours[b].memory, [b]) for b in SEQUENCE]
     done_at = None
     while run.world.time_ms - start < limit:
         previous = _step(run, previous)
@@ -256,13 +258,13 @@ def run_transport(run: TransportRun, max_time_ms: float | None = None) -> Transp
             xy = run.grid.centroid(arch[motor.outputs["arm_target"].element].output)
             if xy is not None:
                 result.place_location = xy
-        for b in SEQUENCE:
-            on = float(arch[motor.behaviours[b].memory].output) > 0.5
-            if on and not was_on[b]:
-                result.events.append({"cos": b, "time_ms": round(run.world.time_ms - start, 1)})
-            was_on[b] = on
-        if was_on["transport"] and done_at is None:
-            done_at = run.world.time_ms
+        for probe in probes:
+            for event in probe.check(arch, result.log):
+                result.events.append(
+                    {"cos": event.detail["name"], "time_ms": round(event.time_ms - start, 1)}
+                )
+                if event.detail["name"] == "transport" and done_at is None:
+                    done_at = event.time_ms
         if done_at is not None and run.world.time_ms - done_at >= p.after_cos_ms:
             break
     result.done = done_at is not None

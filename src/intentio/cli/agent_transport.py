@@ -63,6 +63,7 @@ def agent_transport(
     result = run_transport(run, max_time)
     if out is not None:
         _write_outputs(run, out)
+        result.log.write(out / "events.jsonl")
     if as_json:
         print(json.dumps(result.as_json(), indent=1))
     else:
@@ -77,7 +78,7 @@ def agent_transport(
             highlight=False,
         )
         if out is not None:
-            console.print(f"wrote {out / 'recording.h5'} and {out / 'figures' / 'transport.png'}")
+            console.print(f"wrote recording.h5, events.jsonl and figures/transport.png to {out}")
     if not result.done:
         raise typer.Exit(code=1)
 
