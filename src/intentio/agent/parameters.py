@@ -495,6 +495,7 @@ class SceneMemoryParameters:
                     f"inputs supra-threshold ({gain} < {-self.resting_level} < 2 x {gain})"
                 )
 
+
 # -- transport runner (after relations: it composes motor, index memory and relations) -------
 @dataclass(frozen=True)
 class TransportParameters:
@@ -506,11 +507,10 @@ class TransportParameters:
     # index slots: the target, the reference, the relational location (where Place reaches)
     max_objects: int = 3
     # stand-in perception: each write holds index, location and gate for write_ms, then
-    # leaves settle_ms for the self-sustained peak. A written peak first grows (400 ms of
-    # writing: ~380 samples) and shrinks to its sustained ~55 samples only over ~1 s; a big
-    # reference peak lifts the relation transform over threshold without Place's boost, so
-    # the write is short and narrow (200 ms, sigma 1: 100 samples, 60 after 400 ms)
-    write_ms: float = 200.0
+    # leaves settle_ms for the self-sustained peak. With index memory's slice inhibition a
+    # written peak no longer overgrows (sigma 1: ~68 samples while writing, ~60 after), but it
+    # ignites more slowly: 200 ms of writing no longer forms a peak, 400 ms does
+    write_ms: float = 400.0
     settle_ms: float = 400.0
     write_sigma: float = 1.0  # samples: the attended location's blob
     # stand-in search of the relational object: its index is written while ``search`` is on
