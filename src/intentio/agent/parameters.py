@@ -98,3 +98,128 @@ class IndexMemoryParameters:
                 "IndexMemoryParameters: write_gain must make only the AND of all three write "
                 f"inputs supra-threshold (2 x gain < {-self.resting_level} < 3 x gain)"
             )
+
+
+# -- perception & attention (visual search) -------------------------------------------------
+@dataclass(frozen=True)
+class PerceptionParameters:
+    """Perception, attention and the saccade behaviour (MODEL.md 4.1-4.3, 2.2, 7.2).
+
+    Times in ms; gains in activation units (resting level -5, AbsSigmoid unless noted); widths
+    in samples: retina 48 x 64 (one sample = 2 image pixels, ~0.35 deg), hue 10 deg, height
+    1 cm, table plane 1 cm (the shared :class:`TableGrid`). Threshold arithmetic is noted as
+    ``-5 + a + b``; every AND is "each input alone stays below 0, the sum crosses it".
+    """
+
+    retina: tuple[int, int] = (48, 64)  # rows x cols of the camera-space fields (vision grid)
+    # cyclic hue, 5 deg per sample: the closest palette hues (orange, yellow) are 23 deg apart;
+    # at 10 deg per sample a match tolerant to one sample of error could not tell them apart
+    hue_samples: int = 72
+    height_samples: int = 20  # attended height over 0 .. height_range
+    height_range: float = 0.2  # m; the tallest palette object is ~0.09 m
+    height_code_sigma: float = 1.0  # samples; population code of a pixel's height
+    resting_level: float = -5.0
+    beta: float = 100.0  # AbsSigmoid steepness (cedar's default)
+    tau: float = 20.0  # fast perceptual fields and switch nodes (MODEL.md 1.5: 20-50 ms)
+    noise: float = 0.1  # cedar's default input noise gain
+    # -- cues (fed by the conceptual structure's production.object through fixed maps)
+    cue_hue_amplitude: float = 9.0  # concept -> hue Gaussian: +4 at the centre, a cue peak
+    cue_hue_sigma: float = 1.5  # 3 samples (15 deg) wide (input > 5 within 1.6 sigma)
+    cue_shape_gain: float = 6.0  # concept -> shape node: -5 + 6 = +1
+    # -- guidance (retinal, logistic so one cued feature gives half, both give all)
+    guidance_resting_level: float = -3.0
+    guidance_beta: float = 1.5  # ExpSigmoid: f(-3) = 0.01, f(0) = 0.5, f(3) = 0.99
+    guidance_colour_gain: float = 3.0  # per unit of sum_h cue(h) x hue map(h)
+    guidance_shape_gain: float = 3.0  # per unit of sum_s cue(s) x shape probability(s)
+    # -- priority map over the table plane (selective; MODEL.md 4.3: c_exc 6-8, sigma 2-3)
+    priority_excitation: float = 8.0
+    priority_sigma: float = 2.0
+    priority_global_inhibition: float = -0.1  # per active sample: one object peak (~30-60 cm2) costs -3 to -6 elsewhere
+    priority_noise: float = 0.5  # breaks ties between equally salient objects (MODEL.md 4.1)
+    saliency_gain: float = 6.0  # an object alone: -5 + 6 = +1, free viewing picks it up
+    guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition
+    recall_gain: float = 3.0  # scene memory's recall of a cued object: as strong as guidance
+    ior_gain: float = 12.0  # IOR beats saliency + guidance + recall (6 + 3 + 3)
+    ior_sigma: float = 3.0  # samples; the inhibition reaches ~3 cm past the IOR peak
+    # -- inhibition of return on the table plane (sustained, as index memory's peaks)
+    ior_excitation: float = 20.0
+    ior_excitation_sigma: float = 3.0  # wider than index memory's: covers a whole object
+    ior_inhibition: float = 15.0
+    ior_inhibition_sigma: float = 6.0
+    ior_priority_gain: float = 3.0  # the selected location ...
+    ior_mismatch_gain: float = 4.0  # ... AND a mismatch: -5 + 3 + 4 = +2 (each alone < 0)
+    # -- saccade EB (MODEL.md 2.2 template weights)
+    task_gain: float = 6.0  # task -> intention: -5 + 6 = +1
+    cos_inhibition: float = 6.0  # CoS -> intention: back to -5
+    target_priority_gain: float = 3.0  # priority peak + intention boost: -5 + 3 + 3 = +1
+    target_boost: float = 3.0
+    target_excitation: float = 4.0  # local excitation keeps the target peak compact
+    cos_preshape_gain: float = 3.6  # cedar: 3 x G(sigma 2.5, amp 1.2) of the intention field
+    cos_preshape_sigma: float = 2.5
+    gaze_amplitude: float = 3.0  # sensed gaze point on the table: -5 + 3.6 + 3 > 0
+    gaze_sigma: float = 1.5  # samples (cm): the CoS fires within ~2-3 cm
+    cos_task_gain: float = 1.0  # -5 + 1 + 3 = -1: primed by the intention ...
+    cos_intention_gain: float = 3.0
+    cos_field_gain: float = 2.0  # ... and switched on by the CoS field: +1
+    cos_self_excitation: float = 5.0  # -5 + 1 + 5 = +1: the fixation holds after the saccade
+    motion_inhibition: float = 4.0  # per (rad/s) of sensed camera speed: no CoS while moving
+    # -- attention at the fovea (FVF) and the attended features
+    fovea_amplitude: float = 2.0
+    fovea_sigma: float = 4.0  # samples (~1.4 deg): the FVF stays on the fixated object
+    fvf_saliency_gain: float = 2.5  # object at the fovea with the CoS boost: -5+2.5+2+2 = +1.5
+    fvf_boost: float = 2.0  # from the saccade CoS
+    fvf_excitation: float = 4.0
+    fvf_sigma: float = 2.0
+    fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
+    feature_gain: float = 0.25  # per attended sample (an FVF peak covers ~30-80 samples)
+    colour_excitation: float = 4.0  # attended colour: selective (MODEL.md 4.3)
+    colour_sigma: float = 1.0
+    colour_global_inhibition: float = -1.0
+    shape_self_excitation: float = 6.0  # attended shape node array: one winner
+    shape_global_inhibition: float = -5.0
+    height_excitation: float = 4.0
+    height_sigma: float = 1.0
+    height_global_inhibition: float = -1.0
+    # -- match, mismatch, search CoS and condition of failure
+    # attended colour blurred (normalised Gaussian, sigma 1.5 samples = 7.5 deg) times the cue:
+    # an attended peak on the cue's samples gives >= 0.35 x 20 - 5 = +2, one 4 samples
+    # (20 deg) away <= 0.1 x 20 - 5 = -3
+    colour_match_sigma: float = 1.5
+    colour_match_gain: float = 20.0
+    shape_match_gain: float = 6.0  # attended x cued shape: -5 + 6 = +1
+    search_task_gain: float = 1.0  # -5 + 1 + 3 + 3 = +2 only with both matches
+    search_match_gain: float = 3.0
+    search_self_excitation: float = 4.5  # holds at +0.5 while the task is on, -0.5 without
+    mismatch_tau: float = 60.0  # slower than the match chain, which gets ~100 ms head start
+    mismatch_feature_gain: float = 3.0  # colour AND shape attended: -5 + 3 + 3 = +1
+    mismatch_cos_inhibition: float = 10.0  # a match vetoes the mismatch
+    release_inhibition: float = 8.0  # mismatch -> FVF and saccade CoS: attention moves on
+    done_inhibition: float = 8.0  # search CoS / failure -> saccade intention: no more looking
+    failure_tau: float = 200.0  # the failure node crosses 0 ~360 ms after the last candidate
+    failure_task_gain: float = 6.0
+    failure_candidate_inhibition: float = 8.0  # any priority peak holds it at -7
+    failure_self_excitation: float = 8.0  # once on, it stays while the task is on
+
+    def __post_init__(self) -> None:
+        if min(self.retina) < 8 or self.hue_samples < 12 or self.height_samples < 4:
+            raise ValueError(
+                "PerceptionParameters: retina needs >= 8 x 8 samples, hue >= 12, height >= 4"
+            )
+        if self.ior_priority_gain + self.resting_level >= 0 or (
+            self.ior_mismatch_gain + self.resting_level >= 0
+        ):
+            raise ValueError("PerceptionParameters: IOR inputs must only act together (an AND)")
+
+
+@dataclass(frozen=True)
+class SearchParameters:
+    """The search runner (``intentio agent search``): loop timing and the labelled stand-ins
+    for what the conceptual structure would feed (cue production, search task, object index)."""
+
+    dt: float = 5.0  # ms; tau >= 20 ms keeps dt / tau <= 0.25
+    control_period: float = 20.0  # ms; the world's control period
+    fixation_height: float = 0.03  # m above the table: where a saccade aims (object middles)
+    standin_production: float = 1.0  # output of a production node that is on
+    standin_index: int = 0  # the object index the search writes to in index memory
+    max_objects: int = 4  # index memory slices
+    end_threshold: float = 0.5  # a CoS / failure node output above this ends the run

@@ -1,0 +1,180 @@
+"""The host side of perception: sensor maps into field inputs, field outputs through the
+camera model onto the table, and the saccade read-out. Pure observation, no decisions.
+
+Per control tick :meth:`PerceptionInterface.sense` writes
+
+* the retinal maps of the vision front end (``RetinalFeatures``: saliency, hue, shape, and
+  height as a population code weighted by saliency);
+* three **coordinate transforms of retinal maps onto the table plane**, done on the host
+  because the transform changes with every camera pose: each retinal sample goes to the table
+  cell under it (``table_xy`` from depth and the camera model), keeping the largest value per
+  cell (then a 3x3 maximum closes the gaps between samples). Transformed are the saliency map
+  (a sensor map), the ``guidance`` field's output (-> ``table.guidance``) and the FVF's output
+  (-> ``attended_location``). The two field outputs are those of the previous tick (one control
+  period, 20 ms, of delay), as a coupling with a pose-dependent weight matrix would give;
+* the sensed gaze point: where the optical axis meets the plane at the fixation height, as a
+  unit Gaussian on the table grid (the saccade CoS field's sensor input);
+* the camera's angular speed (rad/s) between the last two observations.
+
+:meth:`saccade_command` reads the saccade target field: the centroid of its supra-threshold
+output (there is none unless the saccade intention is on) at the fixation height, turned into
+pan/tilt by :func:`intentio.world.camera.pan_tilt_towards` about the camera's pivot.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Protocol
+
+import numpy as np
+from scipy.ndimage import maximum_filter
+
+from intentio.dft import Architecture
+from intentio.world.assets import CAMERA_MAST
+from intentio.world.camera import pan_tilt_towards
+from intentio.world.palette import SHAPES
+
+from .network import Perception
+
+
+class RetinalFeatures(Protocol):
+    """What the vision front end gives per observation (``intentio.agent.io``)."""
+
+    hue: np.ndarray  # (rows, cols, n_hue)
+    saliency: np.ndarray  # (rows, cols), 0..1
+    height: np.ndarray  # (rows, cols), metres above the table
+    shape: np.ndarray  # (rows, cols, len(SHAPES)) probabilities
+    table_xy: np.ndarray  # (rows, cols, 2) metres, table frame
+
+
+class PerceptionInterface:
+    """Writes the perception sub-network's sensor inputs and reads its saccade target."""
+
+    def __init__(
+        self,
+        arch: Architecture,
+        perception: Perception,
+        fixation_height: float = 0.03,
+        pivot=CAMERA_MAST,
+    ) -> None:
+        self.arch, self.perception = arch, perception
+        self.grid, self.params = perception.grid, perception.params
+        self.fixation_height = float(fixation_height)
+        self.pivot = np.asarray(pivot, float)
+        p = self.params
+        step = p.height_range / p.height_samples
+        self._height_centres = (np.arange(p.height_samples) + 0.5) * step
+        self._height_sigma = p.height_code_sigma * step
+        self._last_gaze: tuple[float, float, float] | None = None
+        rows, cols = np.indices(self.grid.shape)
+        self._rows, self._cols = rows, cols
+
+    def _set(self, sensor: str, value) -> None:
+        self.arch[self.perception.sensors[sensor]].value = value
+
+    def _output(self, inner: str) -> np.ndarray:
+        return self.arch[self.perception.element(inner)].output
+
+    def check(self, features: RetinalFeatures) -> None:
+        """Raise ValueError when the features do not fit the retinal fields."""
+        p = self.params
+        expected = {
+            "saliency": tuple(p.retina),
+            "hue": (*p.retina, p.hue_samples),
+            "shape": (*p.retina, len(SHAPES)),
+            "height": tuple(p.retina),
+            "table_xy": (*p.retina, 2),
+        }
+        for key, shape in expected.items():
+            got = np.shape(getattr(features, key))
+            if got != shape:
+                raise ValueError(
+                    f"RetinalFeatures.{key} has shape {got}, the perception fields need {shape}; "
+                    f"encode with grid={tuple(p.retina)}, n_hue={p.hue_samples}"
+                )
+
+    def to_table(self, values: np.ndarray, table_xy: np.ndarray) -> np.ndarray:
+        """A retinal map on the table grid: per cell the largest value seen there."""
+        rows, cols = self.grid.to_samples(table_xy[..., 0], table_xy[..., 1])
+        r, c = np.rint(rows).astype(int).ravel(), np.rint(cols).astype(int).ravel()
+        inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
+        out = np.zeros(self.grid.shape)
+        np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
+        return maximum_filter(out, size=3, mode="constant")
+
+    def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
+        """Population code over height samples, weighted by saliency (objects, not table)."""
+        d = np.asarray(height, float)[..., None] - self._height_centres
+        return np.exp(-(d**2) / (2 * self._height_sigma**2)) * np.asarray(saliency)[..., None]
+
+    def gaze_point(self, observation) -> np.ndarray:
+        """Table (x, y) where the optical axis meets the plane at the fixation height."""
+        pose = observation.camera_pose
+        axis = -np.asarray(pose.rotation)[:, 2]
+        t = (self.fixation_height - pose.position[2]) / min(axis[2], -1e-6)
+        return (np.asarray(pose.position) + t * axis)[:2]
+
+    def gaze_input(self, observation) -> np.ndarray:
+        """The sensed gaze point as a unit Gaussian on the table grid."""
+        x, y = self.gaze_point(observation)
+        r, c = self.grid.to_samples(x, y)
+        sigma = self.params.gaze_sigma
+        d2 = (self._rows - r) ** 2 + (self._cols - c) ** 2
+        return np.exp(-d2 / (2 * sigma**2))
+
+    def camera_speed(self, observation) -> float:
+        """Angular speed of the camera (rad/s) since the previous observation."""
+        now = (observation.time_ms, observation.pan, observation.tilt)
+        last, self._last_gaze = self._last_gaze, now
+        if last is None or now[0] <= last[0]:
+            return 0.0
+        return math.hypot(now[1] - last[1], now[2] - last[2]) / ((now[0] - last[0]) / 1000.0)
+
+    def sense(self, features: RetinalFeatures, observation) -> None:
+        """Write every sensor input for the next control period."""
+        saliency = np.asarray(features.saliency, float)
+        self._set("retina.saliency", saliency)
+        self._set("retina.hue", features.hue)
+        self._set("retina.shape", features.shape)
+        self._set("retina.height", self.height_code(features.height, saliency))
+        xy = np.asarray(features.table_xy, float)
+        self._set("table.saliency", self.to_table(saliency, xy))
+        self._set("table.guidance", self.to_table(self._output("guidance"), xy))
+        self._set("attended_location", self.to_table(self._output("fvf"), xy))
+        self._set("table.gaze", self.gaze_input(observation))
+        self._set("camera_motion", self.camera_speed(observation))
+
+    def saccade_target(self) -> tuple[float, float] | None:
+        """Table (x, y) of the saccade target peak, or None without a peak."""
+        return self.grid.centroid(self._output("saccade.target"))
+
+    def saccade_command(self) -> tuple[float, float] | None:
+        """Pan/tilt (rad) that centres the saccade target, or None without a target peak."""
+        target = self.saccade_target()
+        if target is None:
+            return None
+        return pan_tilt_towards((*target, self.fixation_height), self.pivot)
+
+    # -- read-outs of what is attended (observations for logs and tests)
+    def attended_hue(self) -> float | None:
+        """Hue (deg) of the attended-colour peak (circular mean), or None."""
+        out = self._output("attended_colour")
+        weights = np.where(out > 0.5, out, 0.0)
+        if weights.sum() <= 0:
+            return None
+        angles = 2 * np.pi * (np.arange(out.size) + 0.0) / out.size
+        mean = math.atan2((weights * np.sin(angles)).sum(), (weights * np.cos(angles)).sum())
+        return math.degrees(mean) % 360.0
+
+    def attended_shape(self) -> str | None:
+        """The winning attended-shape node, or None."""
+        out = self._output("attended_shape")
+        return SHAPES[int(np.argmax(out))] if out.max() > 0.5 else None
+
+    def attended_height(self) -> float | None:
+        """Height (m) of the attended-height peak, or None."""
+        out = self._output("attended_height")
+        weights = np.where(out > 0.5, out, 0.0)
+        if weights.sum() <= 0:
+            return None
+        return float((weights * self._height_centres).sum() / weights.sum())
