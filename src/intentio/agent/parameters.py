@@ -134,7 +134,8 @@ class PerceptionParameters:
     # -- priority map over the table plane (selective; MODEL.md 4.3: c_exc 6-8, sigma 2-3)
     priority_excitation: float = 8.0
     priority_sigma: float = 2.0
-    priority_global_inhibition: float = -0.1  # per active sample: one object peak (~30-60 cm2) costs -3 to -6 elsewhere
+    # per active sample: one object's peak (~30-60 samples) costs -3 to -6 everywhere else
+    priority_global_inhibition: float = -0.1
     priority_noise: float = 0.5  # breaks ties between equally salient objects (MODEL.md 4.1)
     saliency_gain: float = 6.0  # an object alone: -5 + 6 = +1, free viewing picks it up
     guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition

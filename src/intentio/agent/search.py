@@ -187,8 +187,8 @@ def run_search(
             events.append({"time_ms": elapsed, "event": "fixation", "pan": obs.pan,
                            "tilt": obs.tilt})  # fmt: skip
             if keep_frames:
-                frames.append({"time_ms": elapsed, "rgb": obs.rgb.copy(),
-                               "priority": arch[ports["priority"].element].output.copy()})  # fmt: skip
+                priority = arch[ports["priority"].element].output.copy()
+                frames.append({"time_ms": elapsed, "rgb": obs.rgb.copy(), "priority": priority})
         if fixations and fixations[-1].match is None:
             f = fixations[-1]
             f.hue = io.attended_hue() if f.hue is None else f.hue

@@ -256,14 +256,19 @@ def build_perception(
     link("retina.saliency", "fvf", gain(p.fvf_saliency_gain))
     link("fovea", "fvf")
     link("saccade.cos", "fvf", expand(retina), gain(p.fvf_boost))
-    attended = {
-        "attended_colour": ("retina.hue", n_hue, p.colour_excitation, p.colour_sigma,
-                            p.colour_global_inhibition, "cyclic"),
-        "attended_height": ("retina.height", n_height, p.height_excitation, p.height_sigma,
-                            p.height_global_inhibition, "zero"),
-    }  # fmt: skip
-    for n, (sensor, size, exc, sigma, glob, border) in attended.items():
-        field(n, (size,), kernels=[gauss(exc, sigma, 1)], glob=glob, border=border)
+    field(
+        "attended_colour",
+        (n_hue,),
+        kernels=[gauss(p.colour_excitation, p.colour_sigma, 1)],
+        glob=p.colour_global_inhibition,
+        border="cyclic",
+    )
+    field(
+        "attended_height",
+        (n_height,),
+        kernels=[gauss(p.height_excitation, p.height_sigma, 1)],
+        glob=p.height_global_inhibition,
+    )
     field(
         "attended_shape",
         (n_shape,),
