@@ -25,11 +25,6 @@ class ScriptedFeatures:
     table_xy: np.ndarray
 
 
-def _blocks(image: np.ndarray, rows: int, cols: int) -> np.ndarray:
-    h, w = image.shape[:2]
-    return image.reshape(rows, h // rows, cols, w // cols, *image.shape[2:]).mean(axis=(1, 3))
-
-
 class ScriptedEncoder:
     """``encoder(observation) -> ScriptedFeatures`` with ground-truth shapes (labelled)."""
 
@@ -38,20 +33,28 @@ class ScriptedEncoder:
 
     def __call__(self, obs) -> ScriptedFeatures:
         rows, cols = self.grid
-        hsv = rgb_to_hsv(obs.rgb.astype(float) / 255.0)
+        # one pixel per retinal sample: colour, depth and position of the same pixel
+        step = (obs.depth.shape[0] // rows, obs.depth.shape[1] // cols)
         points = depth_image_points(obs.depth, obs.intrinsics, obs.camera_pose)
-        points = _blocks(points, rows, cols)
-        sat = _blocks(hsv[..., 1], rows, cols)
-        hue = _blocks(np.stack([np.cos(2 * np.pi * hsv[..., 0]),
-                                np.sin(2 * np.pi * hsv[..., 0])], -1), rows, cols)  # fmt: skip
-        hue_frac = (np.arctan2(hue[..., 1], hue[..., 0]) / (2 * np.pi)) % 1.0
+        points = points[:: step[0], :: step[1]]
+        hsv = rgb_to_hsv(obs.rgb[:: step[0], :: step[1]].astype(float) / 255.0)
+        sat = hsv[..., 1]
+        hue_frac = hsv[..., 0]
         height = np.clip(points[..., 2], 0.0, None)
-        on_table = (np.abs(points[..., 0]) < 0.5) & (np.abs(points[..., 1]) < 0.5)
+        half = np.asarray(self.world.scene.table.size) / 2 - 0.01
+        on_table = (
+            (np.abs(points[..., 0]) < half[0])
+            & (np.abs(points[..., 1]) < half[1])
+            & (points[..., 2] > -0.005)
+        )
         saliency = np.clip((sat - 0.3) / 0.2, 0.0, 1.0) * on_table
         centres = np.arange(self.n_hue)
         d = np.abs(hue_frac[..., None] * self.n_hue - centres)
         d = np.minimum(d, self.n_hue - d)
-        hue_code = np.exp(-(d**2) / (2 * self.hue_sigma**2)) * saliency[..., None]
+        hue_code = np.zeros(d.shape)
+        salient = saliency > 0
+        hue_code[salient] = np.exp(-(d[salient] ** 2) / (2 * self.hue_sigma**2))
+        hue_code *= saliency[..., None]
         shape = np.zeros((rows, cols, len(SHAPES)))
         truth = self.world.ground_truth()
         if truth:

@@ -111,7 +111,13 @@ class PerceptionParameters:
     ``-5 + a + b``; every AND is "each input alone stays below 0, the sum crosses it".
     """
 
-    retina: tuple[int, int] = (48, 64)  # rows x cols of the camera-space fields (vision grid)
+    retina: tuple[int, int] = (48, 64)  # rows x cols of the vision front end's maps
+    # the periphery (saliency, guidance) is the retina at half resolution (0.7 deg per sample,
+    # still finer than the 1 cm table grid at the table's far edge); the fovea (FVF, attended
+    # features) is the central window at full resolution, wide enough for the largest object
+    # (a 15 cm banana, ~8 deg). Both cut the cost of the hue x space couplings ~4x each
+    periphery_factor: int = 2
+    fovea_window: tuple[int, int] = (24, 32)
     # cyclic hue, 5 deg per sample: the closest palette hues (orange, yellow) are 23 deg apart;
     # at 10 deg per sample a match tolerant to one sample of error could not tell them apart
     hue_samples: int = 72
@@ -132,38 +138,65 @@ class PerceptionParameters:
     guidance_colour_gain: float = 3.0  # per unit of sum_h cue(h) x hue map(h)
     guidance_shape_gain: float = 3.0  # per unit of sum_s cue(s) x shape probability(s)
     # -- priority map over the table plane (selective; MODEL.md 4.3: c_exc 6-8, sigma 2-3)
-    priority_excitation: float = 8.0
+    # selective: one peak (~40 samples) lives on its input (-5 + 6 + 4 - 0.1 x 40 > 0), two
+    # cannot (-5 + 6 + 4 - 0.1 x 80 < 0), a newcomer cannot rise next to it (-5 + 6 - 4 < 0)
+    priority_excitation: float = 4.0
     priority_sigma: float = 2.0
     # per active sample: one object's peak (~30-60 samples) costs -3 to -6 everywhere else
     priority_global_inhibition: float = -0.1
     priority_noise: float = 0.5  # breaks ties between equally salient objects (MODEL.md 4.1)
-    saliency_gain: float = 6.0  # an object alone: -5 + 6 = +1, free viewing picks it up
+    saliency_gain: float = 6.0  # a seen object alone: -5 + 6 = +1, free viewing picks it up
+    # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
+    # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
+    trace_build: float = 40.0
+    trace_decay: float = 1e7
     guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition
     recall_gain: float = 3.0  # scene memory's recall of a cued object: as strong as guidance
     ior_gain: float = 12.0  # IOR beats saliency + guidance + recall (6 + 3 + 3)
-    ior_sigma: float = 3.0  # samples; the inhibition reaches ~3 cm past the IOR peak
-    # -- inhibition of return on the table plane (sustained, as index memory's peaks)
-    ior_excitation: float = 20.0
-    ior_excitation_sigma: float = 3.0  # wider than index memory's: covers a whole object
-    ior_inhibition: float = 15.0
-    ior_inhibition_sigma: float = 6.0
-    ior_priority_gain: float = 3.0  # the selected location ...
-    ior_mismatch_gain: float = 4.0  # ... AND a mismatch: -5 + 3 + 4 = +2 (each alone < 0)
+    ior_sigma: float = 2.0  # samples; the inhibition reaches ~2 cm past the inspected object
+    # -- inhibition of return on the table plane. The field fills the inspected object and
+    # only it: local excitation 6 (an edge gets 3, a concave corner 4.5) never lets a region
+    # grow over the table (-5 + 4.5 < 0); the seed is the attended location (the FVF on the
+    # table) AND a mismatch on a salient sample (-5 + 1.5 + 3 + 2.5 > 0, any two <= -0.5;
+    # not the priority peak: while the mismatch lasts the priority map re-selects, and every
+    # candidate it touches would be inhibited); while the mismatch lasts the region grows
+    # along the object (edge -5 + 3 + 1.5 + 2.5 > 0; the mismatch is gated by the saliency,
+    # so it does not reach the table); a memory trace holds it (-5 + 6 > 0)
+    ior_tau: float = 10.0  # fast: the region must cover a 15 cm banana within the mismatch
+    ior_excitation: float = 6.0
+    ior_excitation_sigma: float = 1.5
+    ior_saliency_gain: float = 1.5
+    ior_memory_gain: float = 6.0
+    ior_attended_gain: float = 3.0
+    ior_mismatch_gain: float = 2.5
     # -- saccade EB (MODEL.md 2.2 template weights)
     task_gain: float = 6.0  # task -> intention: -5 + 6 = +1
     cos_inhibition: float = 6.0  # CoS -> intention: back to -5
     target_priority_gain: float = 3.0  # priority peak + intention boost: -5 + 3 + 3 = +1
     target_boost: float = 3.0
-    target_excitation: float = 4.0  # local excitation keeps the target peak compact
-    cos_preshape_gain: float = 3.6  # cedar: 3 x G(sigma 2.5, amp 1.2) of the intention field
-    cos_preshape_sigma: float = 2.5
-    gaze_amplitude: float = 3.0  # sensed gaze point on the table: -5 + 3.6 + 3 > 0
+    # local excitation smooths the target peak; with the boost everywhere, an edge gets
+    # -5 + 3 + 2 / 2 < 0, so it cannot spread over the table
+    target_excitation: float = 2.0
+    # the target blurred (cedar: 3 x G(sigma 2.5, amp 1.2) = 3.6; 4 here, as the target peak
+    # over a small object covers only part of the blur) + the sensed gaze (3): each alone < 0
+    cos_preshape_gain: float = 4.0
+    cos_preshape_sigma: float = 1.5  # narrower than cedar (2.5): small targets still reach ~3
+    cos_field_excitation: float = 3.0  # cedar's CoS field kernel is 1 (sigma 3); 3 makes the
+    # CoS robust to small targets (edge -5 + 1.5 < 0: it cannot spread)
+    gaze_amplitude: float = 3.5  # sensed gaze point on the table: alone -1.5
     gaze_sigma: float = 1.5  # samples (cm): the CoS fires within ~2-3 cm
     cos_task_gain: float = 1.0  # -5 + 1 + 3 = -1: primed by the intention ...
     cos_intention_gain: float = 3.0
     cos_field_gain: float = 2.0  # ... and switched on by the CoS field: +1
     cos_self_excitation: float = 5.0  # -5 + 1 + 5 = +1: the fixation holds after the saccade
     motion_inhibition: float = 4.0  # per (rad/s) of sensed camera speed: no CoS while moving
+    # beyond the paper: a saccade's condition of failure. The intention on and the camera
+    # still (-5 + 6 = +1, minus 4 per rad/s) for ~0.5 s without a CoS (tau 300 ms) means the
+    # target cannot be fixated (an image artefact, a target beyond reach): it counts as a
+    # mismatch, so the target is inhibited and the search moves on
+    stall_tau: float = 300.0
+    stall_intention_gain: float = 6.0
+    stall_mismatch_gain: float = 6.0
     # -- attention at the fovea (FVF) and the attended features
     fovea_amplitude: float = 2.0
     fovea_sigma: float = 4.0  # samples (~1.4 deg): the FVF stays on the fixated object
@@ -192,6 +225,9 @@ class PerceptionParameters:
     search_match_gain: float = 3.0
     search_self_excitation: float = 4.5  # holds at +0.5 while the task is on, -0.5 without
     mismatch_tau: float = 60.0  # slower than the match chain, which gets ~100 ms head start
+    # sub-sustaining self-excitation (-5 + 4.5 < 0): the mismatch outlasts the attended
+    # features by ~150 ms, the time the IOR needs to grow over a whole plate
+    mismatch_self_excitation: float = 4.5
     mismatch_feature_gain: float = 3.0  # colour AND shape attended: -5 + 3 + 3 = +1
     mismatch_cos_inhibition: float = 10.0  # a match vetoes the mismatch
     release_inhibition: float = 8.0  # mismatch -> FVF and saccade CoS: attention moves on
@@ -201,15 +237,37 @@ class PerceptionParameters:
     failure_candidate_inhibition: float = 8.0  # any priority peak holds it at -7
     failure_self_excitation: float = 8.0  # once on, it stays while the task is on
 
+    @property
+    def periphery(self) -> tuple[int, int]:
+        """Rows x cols of the peripheral fields."""
+        return (self.retina[0] // self.periphery_factor, self.retina[1] // self.periphery_factor)
+
+    def fovea_slices(self) -> tuple[slice, slice]:
+        """Where the fovea window sits in the retina (centred)."""
+        r0 = (self.retina[0] - self.fovea_window[0]) // 2
+        c0 = (self.retina[1] - self.fovea_window[1]) // 2
+        return slice(r0, r0 + self.fovea_window[0]), slice(c0, c0 + self.fovea_window[1])
+
     def __post_init__(self) -> None:
         if min(self.retina) < 8 or self.hue_samples < 12 or self.height_samples < 4:
             raise ValueError(
                 "PerceptionParameters: retina needs >= 8 x 8 samples, hue >= 12, height >= 4"
             )
-        if self.ior_priority_gain + self.resting_level >= 0 or (
-            self.ior_mismatch_gain + self.resting_level >= 0
+        if any(n % self.periphery_factor for n in self.retina) or any(
+            w > n for w, n in zip(self.fovea_window, self.retina)
         ):
-            raise ValueError("PerceptionParameters: IOR inputs must only act together (an AND)")
+            raise ValueError(
+                f"PerceptionParameters: retina {self.retina} must be a multiple of "
+                f"periphery_factor {self.periphery_factor} and hold fovea_window "
+                f"{self.fovea_window}"
+            )
+        h = -self.resting_level
+        s, m, pr = self.ior_saliency_gain, self.ior_mismatch_gain, self.ior_attended_gain
+        if s + max(m, pr) >= h or s + m + pr <= h or 0.75 * self.ior_excitation >= h:
+            raise ValueError(
+                "PerceptionParameters: IOR seed inputs must only act together (an AND) and its "
+                "excitation must not let a region grow over the table (0.75 x excitation < 5)"
+            )
 
 
 @dataclass(frozen=True)

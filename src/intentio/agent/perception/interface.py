@@ -4,11 +4,13 @@ camera model onto the table, and the saccade read-out. Pure observation, no deci
 Per control tick :meth:`PerceptionInterface.sense` writes
 
 * the retinal maps of the vision front end (``RetinalFeatures``: saliency, hue, shape, and
-  height as a population code weighted by saliency);
+  height as a population code weighted by saliency): block means for the periphery (half
+  resolution), the central window for the fovea;
 * three **coordinate transforms of retinal maps onto the table plane**, done on the host
   because the transform changes with every camera pose: each retinal sample goes to the table
   cell under it (``table_xy`` from depth and the camera model), keeping the largest value per
-  cell (then a 3x3 maximum closes the gaps between samples). Transformed are the saliency map
+  cell (then a 3x3 grey closing fills the cells between samples without growing a blob; for
+  the saliency a 3x3 opening also drops specks and one-sample bridges between objects). Transformed are the saliency map
   (a sensor map), the ``guidance`` field's output (-> ``table.guidance``) and the FVF's output
   (-> ``attended_location``). The two field outputs are those of the previous tick (one control
   period, 20 ms, of delay), as a coupling with a pose-dependent weight matrix would give;
@@ -27,7 +29,7 @@ import math
 from typing import Protocol
 
 import numpy as np
-from scipy.ndimage import maximum_filter
+from scipy.ndimage import grey_closing, grey_opening
 
 from intentio.dft import Architecture
 from intentio.world.assets import CAMERA_MAST
@@ -93,14 +95,19 @@ class PerceptionInterface:
                     f"encode with grid={tuple(p.retina)}, n_hue={p.hue_samples}"
                 )
 
-    def to_table(self, values: np.ndarray, table_xy: np.ndarray) -> np.ndarray:
+    def to_table(
+        self, values: np.ndarray, table_xy: np.ndarray, opening: bool = False
+    ) -> np.ndarray:
         """A retinal map on the table grid: per cell the largest value seen there."""
         rows, cols = self.grid.to_samples(table_xy[..., 0], table_xy[..., 1])
         r, c = np.rint(rows).astype(int).ravel(), np.rint(cols).astype(int).ravel()
         inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
         out = np.zeros(self.grid.shape)
         np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
-        return maximum_filter(out, size=3, mode="constant")
+        out = grey_closing(out, size=(3, 3), mode="constant")
+        # an opening drops specks and one-sample bridges (edge pixels seen at a grazing angle)
+        # that would join neighbouring objects into one region
+        return grey_opening(out, size=(3, 3), mode="constant") if opening else out
 
     def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
         """Population code over height samples, weighted by saliency (objects, not table)."""
@@ -130,17 +137,26 @@ class PerceptionInterface:
             return 0.0
         return math.hypot(now[1] - last[1], now[2] - last[2]) / ((now[0] - last[0]) / 1000.0)
 
+    def periphery(self, image: np.ndarray) -> np.ndarray:
+        """A retinal map at the periphery's resolution (block means)."""
+        k = self.params.periphery_factor
+        rows, cols = self.params.periphery
+        return np.asarray(image, float).reshape(rows, k, cols, k, *image.shape[2:]).mean((1, 3))
+
     def sense(self, features: RetinalFeatures, observation) -> None:
         """Write every sensor input for the next control period."""
+        self.check(features)
         saliency = np.asarray(features.saliency, float)
-        self._set("retina.saliency", saliency)
-        self._set("retina.hue", features.hue)
-        self._set("retina.shape", features.shape)
-        self._set("retina.height", self.height_code(features.height, saliency))
         xy = np.asarray(features.table_xy, float)
+        fovea = self.params.fovea_slices()
+        self._set("fovea.saliency", saliency[fovea])
+        for name, image in (("hue", features.hue), ("shape", features.shape)):
+            self._set("periphery." + name, self.periphery(image))
+            self._set("fovea." + name, np.asarray(image)[fovea])
+        self._set("fovea.height", self.height_code(features.height[fovea], saliency[fovea]))
         self._set("table.saliency", self.to_table(saliency, xy))
-        self._set("table.guidance", self.to_table(self._output("guidance"), xy))
-        self._set("attended_location", self.to_table(self._output("fvf"), xy))
+        self._set("table.guidance", self.to_table(self._output("guidance"), self.periphery(xy)))
+        self._set("attended_location", self.to_table(self._output("fvf"), xy[fovea]))
         self._set("table.gaze", self.gaze_input(observation))
         self._set("camera_motion", self.camera_speed(observation))
 

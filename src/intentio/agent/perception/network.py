@@ -3,10 +3,11 @@ attention at the fovea, attended features, match and the search's CoS / conditio
 
 Spaces (MODEL.md 4.2, 4.3; sizes from :class:`PerceptionParameters`):
 
-* **retina** (rows x cols of the camera image): the sensor maps (``retina.saliency``,
-  ``retina.hue`` x hue, ``retina.shape`` x shape, ``retina.height`` x height, all host-set
-  ExternalInputs), ``guidance`` (cue x features, summed over the feature) and the ``fvf``
-  (attentional foreground / functional visual field at the fovea).
+* **retina** (camera image space), in two parts: the **periphery**, the whole image at half
+  resolution (``periphery.hue`` x hue, ``periphery.shape`` x shape,
+  host-set ExternalInputs, and ``guidance``: cue x features, summed over the feature), and the
+  **fovea**, the central window at full resolution (``fovea.saliency`` / ``.hue`` / ``.shape``
+  / ``.height`` and the ``fvf``, the attentional foreground / functional visual field).
 * **table plane** (the shared :class:`TableGrid`): ``priority`` (selective), ``ior``,
   ``saccade.target`` (intention field), ``saccade.cos_field``. The priority map lives on the
   table, not on the retina, so that inhibition of return and scene-memory recall stay where the
@@ -25,7 +26,7 @@ target and receives the sensed gaze point (``table.gaze``); with the camera stil
 (``camera_motion``) ``saccade.cos`` fires, holds, inhibits the intention and boosts the FVF,
 which forms at the fovea. Attended features are the FVF-gated sums of the retinal maps. Match
 nodes multiply attended and cued features; both matching fire ``search_cos`` (port ``match``).
-Attended features without a match fire ``mismatch``: IOR at the selected location, FVF and
+Attended features without a match fire ``mismatch``: IOR at the attended location, FVF and
 saccade CoS released, the next saccade follows. ``failure`` rises when the search is on and the
 priority map holds no candidate for ~0.4 s: the search ends not found.
 """
@@ -46,6 +47,7 @@ from intentio.dft import (
     GaussInput,
     GaussKernel,
     NeuralField,
+    Preshape,
     Projection,
     StaticGain,
     WeightMatrix,
@@ -58,10 +60,12 @@ from ..ports import InputPort, OutputPort
 from ..table_grid import TableGrid
 
 SENSORS = (
-    "retina.saliency",
-    "retina.hue",
-    "retina.shape",
-    "retina.height",
+    "periphery.hue",
+    "periphery.shape",
+    "fovea.saliency",
+    "fovea.hue",
+    "fovea.shape",
+    "fovea.height",
     "table.saliency",
     "table.guidance",
     "table.gaze",
@@ -119,7 +123,7 @@ def build_perception(
 ) -> Perception:
     """Add the perception sub-network under ``prefix``; return its ports."""
     p = params or PerceptionParameters()
-    retina, table = tuple(p.retina), grid.shape
+    periphery, fovea, table = p.periphery, tuple(p.fovea_window), grid.shape
     n_hue, n_shape, n_height = p.hue_samples, len(SHAPES), p.height_samples
     sig = AbsSigmoid(beta=p.beta)
 
@@ -163,10 +167,12 @@ def build_perception(
 
     # -- sensors (host-set)
     sensor_shapes = {
-        "retina.saliency": retina,
-        "retina.hue": (*retina, n_hue),
-        "retina.shape": (*retina, n_shape),
-        "retina.height": (*retina, n_height),
+        "periphery.hue": (*periphery, n_hue),
+        "periphery.shape": (*periphery, n_shape),
+        "fovea.saliency": fovea,
+        "fovea.hue": (*fovea, n_hue),
+        "fovea.shape": (*fovea, n_shape),
+        "fovea.height": (*fovea, n_height),
         "table.saliency": table,
         "table.guidance": table,
         "table.gaze": table,
@@ -175,8 +181,8 @@ def build_perception(
     }
     for sensor, shape in sensor_shapes.items():
         arch.add(ExternalInput(name(sensor), shape))
-    centre = ((retina[0] - 1) / 2, (retina[1] - 1) / 2)
-    arch.add(GaussInput(name("fovea"), retina, p.fovea_amplitude, centre, p.fovea_sigma))
+    centre = ((fovea[0] - 1) / 2, (fovea[1] - 1) / 2)
+    arch.add(GaussInput(name("fovea.centre"), fovea, p.fovea_amplitude, centre, p.fovea_sigma))
 
     # -- search intention, cues, guidance
     node("search")
@@ -184,24 +190,24 @@ def build_perception(
     field("cue_shape", (n_shape,))
     field(
         "guidance",
-        retina,
+        periphery,
         resting_level=p.guidance_resting_level,
         sigmoid=ExpSigmoid(beta=p.guidance_beta),
     )
     link(
         "cue_colour",
         "guidance",
-        Projection((2,), (*retina, n_hue)),
-        ComponentMultiply(name("retina.hue")),
-        Projection((0, 1, None), retina, "sum"),
+        Projection((2,), (*periphery, n_hue)),
+        ComponentMultiply(name("periphery.hue")),
+        Projection((0, 1, None), periphery, "sum"),
         gain(p.guidance_colour_gain),
     )
     link(
         "cue_shape",
         "guidance",
-        Projection((2,), (*retina, n_shape)),
-        ComponentMultiply(name("retina.shape")),
-        Projection((0, 1, None), retina, "sum"),
+        Projection((2,), (*periphery, n_shape)),
+        ComponentMultiply(name("periphery.shape")),
+        Projection((0, 1, None), periphery, "sum"),
         gain(p.guidance_shape_gain),
     )
 
@@ -213,23 +219,29 @@ def build_perception(
         glob=p.priority_global_inhibition,
         noise=p.priority_noise,
     )
-    link("table.saliency", "priority", gain(p.saliency_gain))
+    # where salient things were seen: a trace of the table saliency, so an object stays a
+    # candidate after the camera has turned away (MODEL.md 4.1's spatial memory, minimal)
+    arch.add(Preshape(name("seen"), table, p.trace_build, p.trace_decay))
+    link("table.saliency", "seen")
+    link("seen", "priority", gain(p.saliency_gain))
     link("table.guidance", "priority", gain(p.guidance_gain))
     field(
         "ior",
         table,
-        kernels=[
-            gauss(p.ior_excitation, p.ior_excitation_sigma, 2),
-            gauss(-p.ior_inhibition, p.ior_inhibition_sigma, 2),
-        ],
+        tau=p.ior_tau,
+        kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)],
     )
+    link("table.saliency", "ior", gain(p.ior_saliency_gain))
+    arch.add(Preshape(name("ior.trace"), table, p.trace_build, p.trace_decay))
+    link("ior", "ior.trace")
+    link("ior.trace", "ior", gain(p.ior_memory_gain))
     link("ior", "priority", Convolution([gauss(-p.ior_gain, p.ior_sigma, 2)]))
-    link("priority", "ior", gain(p.ior_priority_gain))
+    link("attended_location", "ior", gain(p.ior_attended_gain))
 
     # -- saccade EB
     node("saccade.intention")
     field("saccade.target", table, kernels=[gauss(p.target_excitation, p.priority_sigma, 2)])
-    field("saccade.cos_field", table)
+    field("saccade.cos_field", table, kernels=[gauss(p.cos_field_excitation, p.priority_sigma, 2)])
     node("saccade.cos", self_excitation=p.cos_self_excitation)
     link("search", "saccade.intention", gain(p.task_gain))
     link("saccade.cos", "saccade.intention", gain(-p.cos_inhibition))
@@ -245,17 +257,20 @@ def build_perception(
     link("saccade.intention", "saccade.cos", gain(p.cos_intention_gain))
     link("saccade.cos_field", "saccade.cos", peak(2), gain(p.cos_field_gain))
     link("camera_motion", "saccade.cos", gain(-p.motion_inhibition))
+    node("saccade.stall", tau=p.stall_tau)
+    link("saccade.intention", "saccade.stall", gain(p.stall_intention_gain))
+    link("camera_motion", "saccade.stall", gain(-p.motion_inhibition))
 
     # -- attention at the fovea and the attended features
     field(
         "fvf",
-        retina,
+        fovea,
         kernels=[gauss(p.fvf_excitation, p.fvf_sigma, 2)],
         glob=p.fvf_global_inhibition,
     )
-    link("retina.saliency", "fvf", gain(p.fvf_saliency_gain))
-    link("fovea", "fvf")
-    link("saccade.cos", "fvf", expand(retina), gain(p.fvf_boost))
+    link("fovea.saliency", "fvf", gain(p.fvf_saliency_gain))
+    link("fovea.centre", "fvf")
+    link("saccade.cos", "fvf", expand(fovea), gain(p.fvf_boost))
     field(
         "attended_colour",
         (n_hue,),
@@ -276,14 +291,14 @@ def build_perception(
         glob=p.shape_global_inhibition,
     )
     for n, sensor, size in (
-        ("attended_colour", "retina.hue", n_hue),
-        ("attended_shape", "retina.shape", n_shape),
-        ("attended_height", "retina.height", n_height),
+        ("attended_colour", "fovea.hue", n_hue),
+        ("attended_shape", "fovea.shape", n_shape),
+        ("attended_height", "fovea.height", n_height),
     ):
         link(
             "fvf",
             n,
-            Projection((0, 1), (*retina, size)),
+            Projection((0, 1), (*fovea, size)),
             ComponentMultiply(name(sensor)),
             Projection((None, None, 0), (size,), "sum"),
             gain(p.feature_gain),
@@ -306,12 +321,19 @@ def build_perception(
     link("search", "search_cos", gain(p.search_task_gain))
     link("match_colour", "search_cos", gain(p.search_match_gain))
     link("match_shape", "search_cos", gain(p.search_match_gain))
-    node("mismatch", tau=p.mismatch_tau)
+    node("mismatch", tau=p.mismatch_tau, self_excitation=p.mismatch_self_excitation)
     link("attended_colour", "mismatch", peak(1), gain(p.mismatch_feature_gain))
     link("attended_shape", "mismatch", peak(1), gain(p.mismatch_feature_gain))
     link("search_cos", "mismatch", gain(-p.mismatch_cos_inhibition))
-    link("mismatch", "ior", expand(table), gain(p.ior_mismatch_gain))
-    link("mismatch", "fvf", expand(retina), gain(-p.release_inhibition))
+    link("saccade.stall", "mismatch", gain(p.stall_mismatch_gain))
+    link(
+        "mismatch",
+        "ior",
+        expand(table),
+        ComponentMultiply(name("table.saliency")),
+        gain(p.ior_mismatch_gain),
+    )
+    link("mismatch", "fvf", expand(fovea), gain(-p.release_inhibition))
     link("mismatch", "saccade.cos", gain(-p.release_inhibition))
     node("failure", tau=p.failure_tau, self_excitation=p.failure_self_excitation)
     link("search", "failure", gain(p.failure_task_gain))
