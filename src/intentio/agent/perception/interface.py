@@ -9,8 +9,8 @@ Per control tick :meth:`PerceptionInterface.sense` writes
 * three **coordinate transforms of retinal maps onto the table plane**, done on the host
   because the transform changes with every camera pose: each retinal sample goes to the table
   cell under it (``table_xy`` from depth and the camera model), keeping the largest value per
-  cell (then a 3x3 grey closing fills the cells between samples without growing a blob; for
-  the saliency a 3x3 opening also drops specks and one-sample bridges between objects). Transformed are the saliency map
+  cell (then a 3x3 grey closing fills the cells between samples without growing a blob).
+  Transformed are the saliency map
   (a sensor map), the ``guidance`` field's output (-> ``table.guidance``) and the FVF's output
   (-> ``attended_location``). The two field outputs are those of the previous tick (one control
   period, 20 ms, of delay), as a coupling with a pose-dependent weight matrix would give;
@@ -29,7 +29,7 @@ import math
 from typing import Protocol
 
 import numpy as np
-from scipy.ndimage import grey_closing, grey_opening
+from scipy.ndimage import grey_closing
 
 from intentio.dft import Architecture
 from intentio.world.assets import CAMERA_MAST
@@ -95,19 +95,14 @@ class PerceptionInterface:
                     f"encode with grid={tuple(p.retina)}, n_hue={p.hue_samples}"
                 )
 
-    def to_table(
-        self, values: np.ndarray, table_xy: np.ndarray, opening: bool = False
-    ) -> np.ndarray:
+    def to_table(self, values: np.ndarray, table_xy: np.ndarray) -> np.ndarray:
         """A retinal map on the table grid: per cell the largest value seen there."""
         rows, cols = self.grid.to_samples(table_xy[..., 0], table_xy[..., 1])
         r, c = np.rint(rows).astype(int).ravel(), np.rint(cols).astype(int).ravel()
         inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
         out = np.zeros(self.grid.shape)
         np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
-        out = grey_closing(out, size=(3, 3), mode="constant")
-        # an opening drops specks and one-sample bridges (edge pixels seen at a grazing angle)
-        # that would join neighbouring objects into one region
-        return grey_opening(out, size=(3, 3), mode="constant") if opening else out
+        return grey_closing(out, size=(3, 3), mode="constant")
 
     def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
         """Population code over height samples, weighted by saliency (objects, not table)."""
