@@ -190,13 +190,14 @@ class PerceptionParameters:
     cos_field_gain: float = 2.0  # ... and switched on by the CoS field: +1
     cos_self_excitation: float = 5.0  # -5 + 1 + 5 = +1: the fixation holds after the saccade
     motion_inhibition: float = 4.0  # per (rad/s) of sensed camera speed: no CoS while moving
-    # beyond the paper: a saccade's condition of failure. The intention on and the camera
-    # still (-5 + 6 = +1, minus 4 per rad/s) for ~0.5 s without a CoS (tau 300 ms) means the
-    # target cannot be fixated (an image artefact, a target beyond reach): it counts as a
-    # mismatch, so the target is inhibited and the search moves on
+    # beyond the paper: a saccade's condition of failure, a slow field over the table: the
+    # target (+3) with the intention on (+3) and the camera still (minus 4 per rad/s) for
+    # ~0.5 s without a CoS (tau 300 ms) means the target cannot be fixated (an image artefact,
+    # a target beyond reach); there it seeds the IOR (-5 + 6 > 0), and the search moves on
     stall_tau: float = 300.0
-    stall_intention_gain: float = 6.0
-    stall_mismatch_gain: float = 6.0
+    stall_target_gain: float = 3.0
+    stall_intention_gain: float = 3.0
+    stall_ior_gain: float = 6.0
     # -- attention at the fovea (FVF) and the attended features
     fovea_amplitude: float = 2.0
     fovea_sigma: float = 4.0  # samples (~1.4 deg): the FVF stays on the fixated object

@@ -24,7 +24,8 @@ port) drives ``saccade.intention``, which boosts ``saccade.target`` where the pr
 the read-out turns that peak into a pan/tilt command. ``saccade.cos_field`` is pre-shaped by the
 target and receives the sensed gaze point (``table.gaze``); with the camera still
 (``camera_motion``) ``saccade.cos`` fires, holds, inhibits the intention and boosts the FVF,
-which forms at the fovea. Attended features are the FVF-gated sums of the retinal maps. Match
+which forms at the fovea. A target that the camera reaches but cannot fixate for ~0.5 s
+(``saccade.stall``, beyond the paper) is inhibited like an inspected one. Attended features are the FVF-gated sums of the retinal maps. Match
 nodes multiply attended and cued features; both matching fire ``search_cos`` (port ``match``).
 Attended features without a match fire ``mismatch``: IOR at the attended location, FVF and
 saccade CoS released, the next saccade follows. ``failure`` rises when the search is on and the
@@ -257,9 +258,11 @@ def build_perception(
     link("saccade.intention", "saccade.cos", gain(p.cos_intention_gain))
     link("saccade.cos_field", "saccade.cos", peak(2), gain(p.cos_field_gain))
     link("camera_motion", "saccade.cos", gain(-p.motion_inhibition))
-    node("saccade.stall", tau=p.stall_tau)
-    link("saccade.intention", "saccade.stall", gain(p.stall_intention_gain))
-    link("camera_motion", "saccade.stall", gain(-p.motion_inhibition))
+    field("saccade.stall", table, tau=p.stall_tau)
+    link("saccade.target", "saccade.stall", gain(p.stall_target_gain))
+    link("saccade.intention", "saccade.stall", expand(table), gain(p.stall_intention_gain))
+    link("camera_motion", "saccade.stall", expand(table), gain(-p.motion_inhibition))
+    link("saccade.stall", "ior", gain(p.stall_ior_gain))
 
     # -- attention at the fovea and the attended features
     field(
@@ -325,7 +328,6 @@ def build_perception(
     link("attended_colour", "mismatch", peak(1), gain(p.mismatch_feature_gain))
     link("attended_shape", "mismatch", peak(1), gain(p.mismatch_feature_gain))
     link("search_cos", "mismatch", gain(-p.mismatch_cos_inhibition))
-    link("saccade.stall", "mismatch", gain(p.stall_mismatch_gain))
     link(
         "mismatch",
         "ior",
