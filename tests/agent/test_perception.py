@@ -1,0 +1,147 @@
+"""Perception & attention driven through its sensor inputs with scripted values (no world):
+one object on the table, seen at the fovea once the saccade CoS fires (MODEL.md 4.3 test 5,
+match / mismatch, the condition of failure, the builder's contract)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from intentio.agent.parameters import PerceptionParameters
+from intentio.agent.perception import build_perception
+from intentio.agent.ports import OutputPort, wire
+from intentio.agent.search import cue_vector
+from intentio.agent.table_grid import TableGrid
+from intentio.dft import Architecture, Boost, ExternalInput
+from intentio.plans import vocabulary
+from intentio.world import SHAPES, hue_degrees
+
+GRID = TableGrid.over_table((0.6, 0.5), 0.01)
+P = PerceptionParameters()
+
+
+def network(cue=(None, None), task=True, prefix="perception.", backend="numpy"):
+    arch = Architecture(dt=5.0, seed=2, backend=backend)
+    perception = build_perception(arch, GRID, P, prefix=prefix)
+    production = arch.add(ExternalInput(prefix + "test.production", (len(cue_vector(None, None)),)))
+    production.value = cue_vector(*cue)
+    arch.add(Boost(prefix + "test.task", strength=1.0 if task else 0.0))
+    wire(arch, OutputPort(prefix + "test.production"), perception.inputs["cue_colour"])
+    wire(arch, OutputPort(prefix + "test.production"), perception.inputs["cue_shape"])
+    wire(arch, OutputPort(prefix + "test.task"), perception.inputs["task"])
+    arch.add(ExternalInput(prefix + "test.recall", GRID.shape))
+    wire(arch, OutputPort(prefix + "test.recall"), perception.inputs["recall"])
+    return arch, perception
+
+
+def blob(shape, centre, radius):
+    rows, cols = np.indices(shape)
+    return ((rows - centre[0]) ** 2 + (cols - centre[1]) ** 2 <= radius**2).astype(float)
+
+
+def show_object(arch, perception, colour, shape, at=(0.1, 0.05), seen=True):
+    """Script the sensors: one object of ``colour`` and ``shape`` at table point ``at``, the
+    camera resting on it (gaze there, no motion) and the object at the fovea."""
+    s = perception.sensors
+    r, c = GRID.to_samples(*at)
+    if seen:
+        arch[s["table.saliency"]].value = blob(GRID.shape, (r, c), 3)
+    rows, cols = np.indices(GRID.shape)
+    arch[s["table.gaze"]].value = np.exp(-((rows - r) ** 2 + (cols - c) ** 2) / (2 * 1.5**2))
+    fovea = tuple(P.fovea_window)
+    mask = blob(fovea, ((fovea[0] - 1) / 2, (fovea[1] - 1) / 2), 5)
+    arch[s["fovea.saliency"]].value = mask
+    hue = np.arange(P.hue_samples)
+    d = np.abs(hue - hue_degrees(colour) / 360 * P.hue_samples)
+    code = np.exp(-(np.minimum(d, P.hue_samples - d) ** 2) / (2 * 1.5**2))
+    arch[s["fovea.hue"]].value = mask[..., None] * code
+    arch[s["fovea.shape"]].value = mask[..., None] * np.eye(len(SHAPES))[SHAPES.index(shape)]
+    heights = (np.arange(P.height_samples) + 0.5) * P.height_range / P.height_samples
+    arch[s["fovea.height"]].value = mask[..., None] * np.exp(-((heights - 0.045) ** 2) / 2e-4)
+    periphery_hue = np.zeros((*P.periphery, P.hue_samples))
+    arch[s["periphery.hue"]].value = periphery_hue
+
+
+def out(arch, perception, name):
+    return arch[perception.element(name)].output
+
+
+@pytest.mark.parametrize("colour", ["orange", "yellow", "blue", "magenta"])
+def test_attended_colour_has_one_peak_at_the_object_hue(colour):
+    arch, perception = network(cue=(colour, "cube"))  # found: attention stays on it
+    show_object(arch, perception, colour, "cube")
+    arch.run(duration=600.0)
+    assert out(arch, perception, "saccade.cos") > 0.5  # fixated
+    colour_out = out(arch, perception, "attended_colour")
+    above = colour_out > 0.5
+    runs = int(np.sum(above & ~np.roll(above, 1)))
+    assert runs == 1
+    hues = np.flatnonzero(above) * 360 / P.hue_samples
+    error = (hues.mean() - hue_degrees(colour) + 180) % 360 - 180
+    assert abs(error) <= 360 / P.hue_samples
+    shape_out = out(arch, perception, "attended_shape")
+    assert np.flatnonzero(shape_out > 0.5).tolist() == [SHAPES.index("cube")]
+    height_peak = np.flatnonzero(out(arch, perception, "attended_height") > 0.5)
+    assert height_peak.size and abs(height_peak.mean() - 4) <= 1  # 4.5 cm in 1 cm samples
+
+
+@pytest.mark.parametrize(
+    "shown, found",
+    [(("orange", "cube"), True), (("yellow", "cube"), False), (("orange", "sphere"), False)],
+)
+def test_search_cos_only_when_colour_and_shape_match(shown, found):
+    arch, perception = network(cue=("orange", "cube"))
+    show_object(arch, perception, *shown)
+    match = mismatch = False
+    for _ in range(40):
+        arch.run(duration=20.0)
+        match |= bool(out(arch, perception, "search_cos") > 0.5)
+        mismatch |= bool(out(arch, perception, "mismatch") > 0.5)
+    assert match is found
+    assert mismatch is not found
+
+
+def test_mismatch_inhibits_the_attended_object_only():
+    arch, perception = network(cue=("orange", "cube"))
+    show_object(arch, perception, "yellow", "cube", at=(0.1, 0.05))
+    other = blob(GRID.shape, GRID.to_samples(-0.1, -0.1), 3)
+    s = perception.sensors
+    arch[s["table.saliency"]].value = arch[s["table.saliency"]].value + other
+    # the FVF's table footprint: what the host's remap gives while the object is attended
+    for _ in range(40):
+        arch[s["attended_location"]].value = blob(GRID.shape, GRID.to_samples(0.1, 0.05), 2) * (
+            out(arch, perception, "fvf").max() > 0.5
+        )
+        arch.run(duration=20.0)
+    ior = out(arch, perception, "ior")
+    assert ior[blob(GRID.shape, GRID.to_samples(0.1, 0.05), 2) > 0].min() > 0.5
+    assert ior[other > 0].max() < 0.5
+    # the priority map moves on to the other object
+    assert GRID.centroid(out(arch, perception, "priority")) == pytest.approx((-0.1, -0.1), abs=0.02)
+
+
+def test_failure_node_ends_a_search_with_nothing_to_find():
+    arch, perception = network(cue=("orange", "cube"))
+    times = []
+    for step in range(60):
+        arch.run(duration=20.0)
+        if out(arch, perception, "failure") > 0.5:
+            times.append((step + 1) * 20)
+    assert times and 200 <= times[0] <= 800
+    arch.run(duration=200.0)
+    assert out(arch, perception, "saccade.intention") < 0.5
+    assert out(arch, perception, "failure") > 0.5  # stays: the search is over
+
+
+def test_builder_contract_prefixes_ports_and_rest():
+    arch, first = network(task=False, prefix="a.")
+    second = build_perception(arch, GRID, P, prefix="b.")
+    for handle in (first, second):
+        names = [e.name for e in arch if e.name.startswith(handle.prefix)]
+        assert names and all(n.startswith(handle.prefix) for n in names)
+        for port in (*handle.inputs.values(), *handle.outputs.values()):
+            assert port.element in arch and port.element.startswith(handle.prefix)
+    assert second.inputs["cue_colour"].shape == (len(vocabulary.object_concepts()),)
+    arch.run(duration=500.0)
+    fields = [e for e in arch if e.kind == "field" and e.name.startswith("a.")]
+    assert max(float(f.output.max()) for f in fields) < 0.5  # nothing without input
