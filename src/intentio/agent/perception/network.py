@@ -25,7 +25,8 @@ the read-out turns that peak into a pan/tilt command. ``saccade.cos_field`` is p
 target and receives the sensed gaze point (``table.gaze``); with the camera still
 (``camera_motion``) ``saccade.cos`` fires, holds, inhibits the intention and boosts the FVF,
 which forms at the fovea. A target that the camera reaches but cannot fixate for ~0.5 s
-(``saccade.stall``, beyond the paper) is inhibited like an inspected one. Attended features are the FVF-gated sums of the retinal maps. Match
+(``saccade.stall``, beyond the paper) is inhibited like an inspected one. Attended features
+are the FVF-gated sums of the retinal maps. Match
 nodes multiply attended and cued features; both matching fire ``search_cos`` (port ``match``).
 Attended features without a match fire ``mismatch``: IOR at the attended location, FVF and
 saccade CoS released, the next saccade follows. ``failure`` rises when the search is on and the
