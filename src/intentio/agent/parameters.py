@@ -144,7 +144,7 @@ class PerceptionParameters:
     priority_sigma: float = 2.0
     # per active sample: one object's peak (~30-60 samples) costs -3 to -6 everywhere else
     priority_global_inhibition: float = -0.1
-    priority_noise: float = 0.5  # breaks ties between equally salient objects (MODEL.md 4.1)
+    priority_noise: float = 0.2  # breaks ties between equal objects; more lets a peak wander
     saliency_gain: float = 6.0  # a seen object alone: -5 + 6 = +1, free viewing picks it up
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
@@ -168,6 +168,13 @@ class PerceptionParameters:
     ior_saliency_gain: float = 1.5
     ior_memory_gain: float = 6.0
     ior_attended_gain: float = 3.0
+    # the growth is confined to the attended object's surroundings: ``ior.near`` is on within
+    # ~7 cm of the attended location (its blur, sigma 4 cm, x 60 crosses 5 there) and decays
+    # slowly (tau 100 ms), so the region can grow after attention has been released, but a
+    # neighbouring object touching it in the saliency map is not swallowed
+    near_tau: float = 100.0
+    near_sigma: float = 4.0
+    near_gain: float = 60.0
     ior_mismatch_gain: float = 2.5
     # -- saccade EB (MODEL.md 2.2 template weights)
     task_gain: float = 6.0  # task -> intention: -5 + 6 = +1
@@ -175,8 +182,11 @@ class PerceptionParameters:
     target_priority_gain: float = 3.0  # priority peak + intention boost: -5 + 3 + 3 = +1
     target_boost: float = 3.0
     # local excitation smooths the target peak; with the boost everywhere, an edge gets
-    # -5 + 3 + 2 / 2 < 0, so it cannot spread over the table
+    # -5 + 3 + 2 / 2 < 0, so it cannot spread over the table. Slower than the priority map
+    # (tau 80 ms): when the priority peak wanders along a long object while the camera moves,
+    # the target follows smoothly and the camera can settle
     target_excitation: float = 2.0
+    target_tau: float = 80.0
     # the target blurred (cedar: 3 x G(sigma 2.5, amp 1.2) = 3.6; 4 here, as the target peak
     # over a small object covers only part of the blur) + the sensed gaze (3): each alone < 0
     cos_preshape_gain: float = 4.0
@@ -206,7 +216,9 @@ class PerceptionParameters:
     fvf_excitation: float = 4.0
     fvf_sigma: float = 2.0
     fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
-    feature_gain: float = 0.25  # per attended sample (an FVF peak covers ~30-80 samples)
+    # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
+    # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
+    feature_gain: float = 0.6
     colour_excitation: float = 4.0  # attended colour: selective (MODEL.md 4.3)
     colour_sigma: float = 1.0
     colour_global_inhibition: float = -1.0
@@ -225,11 +237,15 @@ class PerceptionParameters:
     search_task_gain: float = 1.0  # -5 + 1 + 3 + 3 = +2 only with both matches
     search_match_gain: float = 3.0
     search_self_excitation: float = 4.5  # holds at +0.5 while the task is on, -0.5 without
-    mismatch_tau: float = 60.0  # slower than the match chain, which gets ~100 ms head start
+    # attention on an object (an FVF peak, -5 + 6 = +1) that does not match: slower (crosses 0
+    # ~180 ms after the FVF) than the match chain (FVF -> features -> match -> CoS, ~100 ms);
+    # it needs no attended feature, so an object whose colour or shape cannot be read is
+    # rejected too instead of holding attention forever
+    mismatch_tau: float = 100.0
     # sub-sustaining self-excitation (-5 + 4.5 < 0): the mismatch outlasts the attended
     # features by ~150 ms, the time the IOR needs to grow over a whole plate
     mismatch_self_excitation: float = 4.5
-    mismatch_feature_gain: float = 3.0  # colour AND shape attended: -5 + 3 + 3 = +1
+    mismatch_attention_gain: float = 6.0
     mismatch_cos_inhibition: float = 10.0  # a match vetoes the mismatch
     release_inhibition: float = 8.0  # mismatch -> FVF and saccade CoS: attention moves on
     done_inhibition: float = 8.0  # search CoS / failure -> saccade intention: no more looking

@@ -46,7 +46,7 @@ class RetinalFeatures(Protocol):
     saliency: np.ndarray  # (rows, cols), 0..1
     height: np.ndarray  # (rows, cols), metres above the table
     shape: np.ndarray  # (rows, cols, len(SHAPES)) probabilities
-    table_xy: np.ndarray  # (rows, cols, 2) metres, table frame
+    table_xy: np.ndarray  # (rows, cols, 2) metres, table frame (NaN: not on the table)
 
 
 class PerceptionInterface:
@@ -97,9 +97,11 @@ class PerceptionInterface:
 
     def to_table(self, values: np.ndarray, table_xy: np.ndarray) -> np.ndarray:
         """A retinal map on the table grid: per cell the largest value seen there."""
-        rows, cols = self.grid.to_samples(table_xy[..., 0], table_xy[..., 1])
+        seen = np.isfinite(table_xy).all(axis=-1).ravel()  # NaN: the ray missed the table
+        xy = np.where(np.isfinite(table_xy), table_xy, 0.0)
+        rows, cols = self.grid.to_samples(xy[..., 0], xy[..., 1])
         r, c = np.rint(rows).astype(int).ravel(), np.rint(cols).astype(int).ravel()
-        inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
+        inside = seen & (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
         out = np.zeros(self.grid.shape)
         np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
         return grey_closing(out, size=(3, 3), mode="constant")

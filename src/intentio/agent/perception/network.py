@@ -28,7 +28,7 @@ which forms at the fovea. A target that the camera reaches but cannot fixate for
 (``saccade.stall``, beyond the paper) is inhibited like an inspected one. Attended features
 are the FVF-gated sums of the retinal maps. Match
 nodes multiply attended and cued features; both matching fire ``search_cos`` (port ``match``).
-Attended features without a match fire ``mismatch``: IOR at the attended location, FVF and
+Attention without a match fires ``mismatch``: IOR at the attended location, FVF and
 saccade CoS released, the next saccade follows. ``failure`` rises when the search is on and the
 priority map holds no candidate for ~0.4 s: the search ends not found.
 """
@@ -242,7 +242,12 @@ def build_perception(
 
     # -- saccade EB
     node("saccade.intention")
-    field("saccade.target", table, kernels=[gauss(p.target_excitation, p.priority_sigma, 2)])
+    field(
+        "saccade.target",
+        table,
+        tau=p.target_tau,
+        kernels=[gauss(p.target_excitation, p.priority_sigma, 2)],
+    )
     field("saccade.cos_field", table, kernels=[gauss(p.cos_field_excitation, p.priority_sigma, 2)])
     node("saccade.cos", self_excitation=p.cos_self_excitation)
     link("search", "saccade.intention", gain(p.task_gain))
@@ -326,14 +331,16 @@ def build_perception(
     link("match_colour", "search_cos", gain(p.search_match_gain))
     link("match_shape", "search_cos", gain(p.search_match_gain))
     node("mismatch", tau=p.mismatch_tau, self_excitation=p.mismatch_self_excitation)
-    link("attended_colour", "mismatch", peak(1), gain(p.mismatch_feature_gain))
-    link("attended_shape", "mismatch", peak(1), gain(p.mismatch_feature_gain))
+    link("fvf", "mismatch", peak(2), gain(p.mismatch_attention_gain))
     link("search_cos", "mismatch", gain(-p.mismatch_cos_inhibition))
+    field("ior.near", table, tau=p.near_tau)
+    link("attended_location", "ior.near", Convolution([gauss(p.near_gain, p.near_sigma, 2)]))
     link(
         "mismatch",
         "ior",
         expand(table),
         ComponentMultiply(name("table.saliency")),
+        ComponentMultiply(name("ior.near")),
         gain(p.ior_mismatch_gain),
     )
     link("mismatch", "fvf", expand(fovea), gain(-p.release_inhibition))
