@@ -124,6 +124,9 @@ class PerceptionParameters:
     height_samples: int = 20  # attended height over 0 .. height_range
     height_range: float = 0.2  # m; the tallest palette object is ~0.09 m
     height_code_sigma: float = 1.0  # samples; population code of a pixel's height
+    # a retinal sample whose pixels are at least this fraction object counts as "object seen
+    # here" on the table plane (vision's saliency is that fraction; edges are partial)
+    object_fraction: float = 0.3
     resting_level: float = -5.0
     beta: float = 100.0  # AbsSigmoid steepness (cedar's default)
     tau: float = 20.0  # fast perceptual fields and switch nodes (MODEL.md 1.5: 20-50 ms)
@@ -169,12 +172,13 @@ class PerceptionParameters:
     ior_memory_gain: float = 6.0
     ior_attended_gain: float = 3.0
     # the growth is confined to the attended object's surroundings: ``ior.near`` is on within
-    # ~7 cm of the attended location (its blur, sigma 4 cm, x 60 crosses 5 there) and decays
-    # slowly (tau 100 ms), so the region can grow after attention has been released, but a
-    # neighbouring object touching it in the saliency map is not swallowed
-    near_tau: float = 100.0
+    # ~6-9 cm of the attended location (its blur, sigma 4 cm, x 150 crosses 5 there for an
+    # attended footprint of 10-40 cm^2) and decays slowly (tau 50 ms), so the region can grow
+    # after attention has been released, but a neighbouring object touching it in the
+    # saliency map is not swallowed
+    near_tau: float = 50.0
     near_sigma: float = 4.0
-    near_gain: float = 60.0
+    near_gain: float = 150.0
     ior_mismatch_gain: float = 2.5
     # -- saccade EB (MODEL.md 2.2 template weights)
     task_gain: float = 6.0  # task -> intention: -5 + 6 = +1

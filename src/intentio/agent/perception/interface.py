@@ -10,7 +10,7 @@ Per control tick :meth:`PerceptionInterface.sense` writes
   because the transform changes with every camera pose: each retinal sample goes to the table
   cell under it (``table_xy`` from depth and the camera model), keeping the largest value per
   cell (then a 3x3 grey closing fills the cells between samples without growing a blob).
-  Transformed are the saliency map
+  Transformed are the saliency map (as "object seen here": saliency >= ``object_fraction``)
   (a sensor map), the ``guidance`` field's output (-> ``table.guidance``) and the FVF's output
   (-> ``attended_location``). The two field outputs are those of the previous tick (one control
   period, 20 ms, of delay), as a coupling with a pose-dependent weight matrix would give;
@@ -151,7 +151,8 @@ class PerceptionInterface:
             self._set("periphery." + name, self.periphery(image))
             self._set("fovea." + name, np.asarray(image)[fovea])
         self._set("fovea.height", self.height_code(features.height[fovea], saliency[fovea]))
-        self._set("table.saliency", self.to_table(saliency, xy))
+        object_seen = (saliency >= self.params.object_fraction).astype(float)
+        self._set("table.saliency", self.to_table(object_seen, xy))
         self._set("table.guidance", self.to_table(self._output("guidance"), self.periphery(xy)))
         self._set("attended_location", self.to_table(self._output("fvf"), xy[fovea]))
         self._set("table.gaze", self.gaze_input(observation))
