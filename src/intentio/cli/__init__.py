@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import dft, plan, world  # noqa: F401  (register their commands)
+from . import agent_search, dft, plan, world  # noqa: F401  (register their commands)
 from .apps import app
 
 __all__ = ["app"]
