@@ -99,3 +99,34 @@ def test_attended_colour_in_the_world_has_one_peak_at_the_object_hue(blue_cube_s
     hue = result.saccades[-1].hue
     assert hue is not None and abs((hue - 229.4 + 180) % 360 - 180) <= 10
     assert result.saccades[-1].shape == "cube"
+
+
+def test_cli_search_prints_json_and_writes_its_files(tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from intentio.cli import app
+
+    runner = CliRunner()
+    out = tmp_path / "run"
+    args = ["agent", "search", str(FIG1), "--cue", "red", "donut", "--json", "--out", str(out)]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output.strip().splitlines()[-1])
+    assert set(report) == {"found", "location", "saccades", "time_ms"}
+    assert (
+        report["found"]
+        and np.hypot(report["location"][0] + 0.06, report["location"][1] - 0.10) < 0.02
+    )
+    assert set(report["saccades"][-1]) == {"time_ms", "pan", "tilt", "match"}
+    assert (out / "figures" / "search.png").stat().st_size > 10_000
+    assert (out / "recording.h5").stat().st_size > 10_000
+    for bad in (["--cue", "pink", "donut"], ["--cue", "red", "pyramid"], ["--max-time", "0"]):
+        cue = [] if bad[0] == "--cue" else ["--cue", "red", "donut"]
+        result = runner.invoke(app, ["agent", "search", str(FIG1), *cue, *bad])
+        assert result.exit_code == 2, result.output
+    result = runner.invoke(
+        app, ["agent", "search", str(tmp_path / "none.yaml"), "--cue", "red", "cube"]
+    )
+    assert result.exit_code == 2 and "none.yaml" in result.output

@@ -32,7 +32,8 @@ def plot_search(result, path: str | os.PathLike) -> Path:
         ax.set_title(f"{frame['time_ms']:.0f} ms: {fixation.shape}, {verdict}", fontsize=9)
     for ax in axes[0][len(frames) :]:
         ax.axis("off")
-    extent = (grid.y_min, grid.y_min + grid.cols * grid.resolution,
+    # seen from the robot (looking along +x): left (+y) is on the left, away (+x) is up
+    extent = (grid.y_min + grid.cols * grid.resolution, grid.y_min,
               grid.x_min, grid.x_min + grid.rows * grid.resolution)  # fmt: skip
     arch = net.arch
     priority = arch[net.perception.outputs["priority"].element].output
