@@ -1,0 +1,128 @@
+"""Visual search benchmark: the Figure-1 scene and random layouts, every object as the cue,
+plus absent cues. Prints success rate, false matches, saccades and simulated time to find,
+and the wall time per simulated second (rendering, vision front end, fields, physics).
+
+Run: ``python benchmarks/search.py [--layouts 20] [--objects 6] [--absent 1] [--seed 0]``.
+Pixels go through the vision front end (``intentio.agent.io``); ground truth is used only to
+score. The agent starts with no memory of the scene, at the world's default view (which covers
+about half of the table), so some targets start out of view.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import random
+import statistics
+import time
+from pathlib import Path
+
+from intentio.agent.search import run_search
+from intentio.plans.vocabulary import COLOURS, SHAPES
+from intentio.world import Scene, SceneError, SceneObject, World, load_scene
+from intentio.world.scene import check_scene
+
+FIG1 = Path(__file__).resolve().parents[1] / "examples" / "fig1" / "scene.yaml"
+
+
+def random_layout(seed: int, count: int) -> Scene:
+    """``count`` objects of distinct (colour, shape), at least 12 cm apart, on the table."""
+    rng = random.Random(seed)
+    while True:
+        kinds = rng.sample([(c, s) for c in COLOURS for s in SHAPES], count)
+        objects = []
+        for colour, shape in kinds:
+            for _ in range(200):
+                p = (rng.uniform(-0.22, 0.22), rng.uniform(-0.18, 0.18))
+                if all(math.dist(p, o.position) > 0.12 for o in objects):
+                    break
+            objects.append(SceneObject(shape=shape, color=colour, position=p,
+                                       yaw=rng.uniform(-90, 90)))  # fmt: skip
+        scene = Scene(objects=objects, source=f"<layout {seed}>")
+        try:
+            check_scene(scene)
+            return scene
+        except SceneError:
+            continue
+
+
+def search_all(scene: Scene, label: str, seed: int, absent: int, rows: list) -> None:
+    truth = World(scene).ground_truth()
+    present = {(t.color, t.shape) for t in truth}
+    cues = [(t.color, t.shape, t) for t in truth]
+    rng = random.Random(seed)
+    others = [(c, s) for c in COLOURS for s in SHAPES if (c, s) not in present]
+    cues += [(c, s, None) for c, s in rng.sample(others, absent)]
+    for colour, shape, target in cues:
+        world = World(scene, seed=seed)
+        start = time.perf_counter()
+        result = run_search(world, (colour, shape), seed=seed, max_time_ms=20000.0)
+        wall = time.perf_counter() - start
+        final = result.saccades[-1].target if result.found and result.saccades else None
+        correct = (
+            target is not None
+            and final is not None
+            and math.dist(final, target.position[:2]) < 0.05
+        )
+        error = (
+            math.dist(result.location, target.position[:2])
+            if correct and result.location is not None
+            else None
+        )
+        rows.append({
+            "layout": label, "cue": f"{colour} {shape}", "present": target is not None,
+            "found": result.found, "correct": correct, "ended": result.ended,
+            "saccades": len(result.saccades), "time_ms": result.time_ms, "wall": wall,
+            "error_cm": None if error is None else error * 100,
+        })  # fmt: skip
+        r = rows[-1]
+        verdict = "found" if r["found"] else ("not found" if r["ended"] else "NO END")
+        if r["found"] and not r["correct"]:
+            verdict = "FALSE MATCH"
+        print(f"| {label} | {r['cue']} | {'yes' if r['present'] else 'no'} | {verdict} | "
+              f"{r['saccades']} | {r['time_ms']:.0f} | "
+              f"{'-' if error is None else f'{error * 100:.1f}'} | "
+              f"{wall / (r['time_ms'] / 1000):.2f} |", flush=True)  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--layouts", type=int, default=20)
+    parser.add_argument("--objects", type=int, default=6)
+    parser.add_argument("--absent", type=int, default=1, help="absent cues per layout")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    rows: list[dict] = []
+    print(
+        "| layout | cue | present | result | saccades | sim ms | loc. error cm | wall s / sim s |"
+    )
+    print("|---|---|---|---|---:|---:|---:|---:|")
+    search_all(load_scene(FIG1), "fig1", args.seed, args.absent, rows)
+    for k in range(args.layouts):
+        search_all(random_layout(1000 + k, args.objects), f"random {k}", args.seed, args.absent,
+                   rows)  # fmt: skip
+    present = [r for r in rows if r["present"]]
+    absent = [r for r in rows if not r["present"]]
+    correct = [r for r in present if r["correct"]]
+    false = [r for r in rows if r["found"] and not r["correct"]]
+    print("\n| measure | value |\n|---|---:|")
+    print(f"| searches (present / absent cues) | {len(present)} / {len(absent)} |")
+    print(f"| success rate (present cues) | {len(correct) / max(1, len(present)):.1%} |")
+    print(f"| false matches | {len(false)} |")
+    print(f"| absent cues ended not found | {sum(r['ended'] and not r['found'] for r in absent)}"
+          f" / {len(absent)} |")  # fmt: skip
+    print(f"| searches that did not end | {sum(not r['ended'] for r in rows)} |")
+    if correct:
+        print(f"| median saccades to find | {statistics.median(r['saccades'] for r in correct)} |")
+        print(f"| median simulated time to find | "
+              f"{statistics.median(r['time_ms'] for r in correct):.0f} ms |")  # fmt: skip
+        errors = [r["error_cm"] for r in correct if r["error_cm"] is not None]
+        if errors:
+            print(f"| median / max index-memory error | {statistics.median(errors):.1f} / "
+                  f"{max(errors):.1f} cm |")  # fmt: skip
+    wall = sum(r["wall"] for r in rows) / (sum(r["time_ms"] for r in rows) / 1000)
+    print(f"| wall time per simulated second (all searches) | {wall:.2f} s |")
+
+
+if __name__ == "__main__":
+    main()
