@@ -145,3 +145,21 @@ def test_builder_contract_prefixes_ports_and_rest():
     arch.run(duration=500.0)
     fields = [e for e in arch if e.kind == "field" and e.name.startswith("a.")]
     assert max(float(f.output.max()) for f in fields) < 0.5  # nothing without input
+
+
+def test_a_recalled_location_outside_the_view_becomes_the_saccade_target():
+    # scene memory's recall (table plane) alone, nothing in view: the saccade target forms
+    # there, and the read-out turns it into the pan/tilt that centres it
+    from intentio.agent.perception import PerceptionInterface
+    from intentio.world.assets import CAMERA_MAST
+    from intentio.world.camera import pan_tilt_towards
+
+    arch, perception = network(cue=("orange", "cube"))
+    where = (0.2, 0.15)
+    arch["perception.test.recall"].value = blob(GRID.shape, GRID.to_samples(*where), 3)
+    arch.run(duration=300.0)
+    interface = PerceptionInterface(arch, perception, fixation_height=0.03)
+    assert interface.saccade_target() == pytest.approx(where, abs=0.01)
+    pan, tilt = interface.saccade_command()
+    assert (pan, tilt) == pytest.approx(pan_tilt_towards((*where, 0.03), CAMERA_MAST), abs=0.02)
+    assert out(arch, perception, "failure") < 0.5  # a remembered candidate keeps it going

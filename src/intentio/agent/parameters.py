@@ -154,7 +154,9 @@ class PerceptionParameters:
     trace_build: float = 40.0
     trace_decay: float = 1e7
     guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition
-    recall_gain: float = 3.0  # scene memory's recall of a cued object: as strong as guidance
+    # scene memory recalls remembered objects that match the cue: alone (out of view) it forms
+    # a peak (-5 + 8 > 0) that beats a plain seen object (6), as seen + guidance (9) would
+    recall_gain: float = 8.0
     ior_gain: float = 12.0  # IOR beats saliency + guidance + recall (6 + 3 + 3)
     ior_sigma: float = 2.0  # samples; the inhibition reaches ~2 cm past the inspected object
     # -- inhibition of return on the table plane. The field fills the inspected object and

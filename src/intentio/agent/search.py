@@ -67,6 +67,7 @@ class SearchResult:
     events: list[dict] = field(default_factory=list)
     frames: list[dict] = field(default_factory=list)  # camera frames at fixations (figures)
     recorder: Recorder | None = None
+    network: SearchNetwork | None = None  # the architecture, for read-outs and figures
 
 
 @dataclass
@@ -218,6 +219,4 @@ def run_search(
             location = memory_location(net)
             if location is not None:
                 break
-    result = SearchResult(found, ended, location, fixations, elapsed, events, frames, recorder)
-    result.network = net  # for tests and figures
-    return result
+    return SearchResult(found, ended, location, fixations, elapsed, events, frames, recorder, net)
