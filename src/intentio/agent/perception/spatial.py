@@ -1,0 +1,95 @@
+"""The table-plane half of perception: priority map, memory of what was seen, inhibition of
+return, and the saccade behaviour that turns the priority peak into a fixation. See
+:mod:`.network` for the whole picture and ``PerceptionParameters`` for the arithmetic."""
+
+from __future__ import annotations
+
+from intentio.dft import ComponentMultiply, Convolution, Preshape
+
+from .parts import Parts, expand, gain, gauss, peak
+
+
+def add_priority(b: Parts) -> None:
+    """Priority map, the seen trace and the IOR field with its trace (table plane)."""
+    p, table = b.p, b.table
+    b.field(
+        "priority",
+        table,
+        kernels=[gauss(p.priority_excitation, p.priority_sigma, 2)],
+        glob=p.priority_global_inhibition,
+        noise=p.priority_noise,
+    )
+    # where salient things were seen: a trace of the table saliency, so an object stays a
+    # candidate after the camera has turned away (MODEL.md 4.1's spatial memory, minimal)
+    b.arch.add(Preshape(b.name("seen"), table, p.trace_build, p.trace_decay))
+    b.link("table.saliency", "seen")
+    b.link("seen", "priority", gain(p.saliency_gain))
+    b.link("table.guidance", "priority", gain(p.guidance_gain))
+    b.field(
+        "ior", table, tau=p.ior_tau, kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)]
+    )
+    b.link("table.saliency", "ior", gain(p.ior_saliency_gain))
+    b.arch.add(Preshape(b.name("ior.trace"), table, p.trace_build, p.trace_decay))
+    b.link("ior", "ior.trace")
+    b.link("ior.trace", "ior", gain(p.ior_memory_gain))
+    b.link("ior", "priority", Convolution([gauss(-p.ior_gain, p.ior_sigma, 2)]))
+    b.link("attended_location", "ior", gain(p.ior_attended_gain))
+    b.field("ior.near", table, tau=p.near_tau)
+    b.link("attended_location", "ior.near", Convolution([gauss(p.near_gain, p.near_sigma, 2)]))
+
+
+def add_saccade(b: Parts) -> None:
+    """The saccade EB: intention node, target (intention) field, CoS field and node, and the
+    stall field (a target the camera cannot fixate is inhibited)."""
+    p, table = b.p, b.table
+    b.node("saccade.intention")
+    b.field(
+        "saccade.target",
+        table,
+        tau=p.target_tau,
+        kernels=[gauss(p.target_excitation, p.priority_sigma, 2)],
+    )
+    b.field(
+        "saccade.cos_field", table, kernels=[gauss(p.cos_field_excitation, p.priority_sigma, 2)]
+    )
+    b.node("saccade.cos", self_excitation=p.cos_self_excitation)
+    b.link("search", "saccade.intention", gain(p.task_gain))
+    b.link("saccade.cos", "saccade.intention", gain(-p.cos_inhibition))
+    b.link("priority", "saccade.target", gain(p.target_priority_gain))
+    b.link("saccade.intention", "saccade.target", expand(table), gain(p.target_boost))
+    b.link(
+        "saccade.target",
+        "saccade.cos_field",
+        Convolution([gauss(p.cos_preshape_gain, p.cos_preshape_sigma, 2)]),
+    )
+    b.link("table.gaze", "saccade.cos_field", gain(p.gaze_amplitude))
+    b.link("search", "saccade.cos", gain(p.cos_task_gain))
+    b.link("saccade.intention", "saccade.cos", gain(p.cos_intention_gain))
+    b.link("saccade.cos_field", "saccade.cos", peak(2), gain(p.cos_field_gain))
+    b.link("camera_motion", "saccade.cos", gain(-p.motion_inhibition))
+    b.field("saccade.stall", table, tau=p.stall_tau)
+    b.link("saccade.target", "saccade.stall", gain(p.stall_target_gain))
+    b.link("saccade.intention", "saccade.stall", expand(table), gain(p.stall_intention_gain))
+    b.link("camera_motion", "saccade.stall", expand(table), gain(-p.motion_inhibition))
+    b.link("saccade.stall", "ior", gain(p.stall_ior_gain))
+
+
+def add_outcome(b: Parts) -> None:
+    """What a mismatch does on the table (IOR grown over the attended object, attention and
+    fixation released) and how the search ends (failure node; both ends stop saccading)."""
+    p, table = b.p, b.table
+    b.link(
+        "mismatch",
+        "ior",
+        expand(table),
+        ComponentMultiply(b.name("table.saliency")),
+        ComponentMultiply(b.name("ior.near")),
+        gain(p.ior_mismatch_gain),
+    )
+    b.link("mismatch", "fvf", expand(b.fovea), gain(-p.release_inhibition))
+    b.link("mismatch", "saccade.cos", gain(-p.release_inhibition))
+    b.node("failure", tau=p.failure_tau, self_excitation=p.failure_self_excitation)
+    b.link("search", "failure", gain(p.failure_task_gain))
+    b.link("priority", "failure", peak(2), gain(-p.failure_candidate_inhibition))
+    for done in ("search_cos", "failure"):
+        b.link(done, "saccade.intention", gain(-p.done_inhibition))
