@@ -173,6 +173,9 @@ class PerceptionParameters:
     ior_saliency_gain: float = 1.5
     ior_memory_gain: float = 6.0
     ior_attended_gain: float = 3.0
+    # a mismatch also inhibits the fixated point itself (the sensed gaze, x 6: -5 + 6 > 0), so
+    # a fixation on something without an attended object is not repeated
+    ior_gaze_gain: float = 6.0
     # the growth is confined to the attended object's surroundings: ``ior.near`` is on within
     # ~6-9 cm of the attended location (its blur, sigma 4 cm, x 150 crosses 5 there for an
     # attended footprint of 10-40 cm^2) and decays slowly (tau 50 ms), so the region can grow
@@ -243,15 +246,15 @@ class PerceptionParameters:
     search_task_gain: float = 1.0  # -5 + 1 + 3 + 3 = +2 only with both matches
     search_match_gain: float = 3.0
     search_self_excitation: float = 4.5  # holds at +0.5 while the task is on, -0.5 without
-    # attention on an object (an FVF peak, -5 + 6 = +1) that does not match: slower (crosses 0
-    # ~180 ms after the FVF) than the match chain (FVF -> features -> match -> CoS, ~100 ms);
-    # it needs no attended feature, so an object whose colour or shape cannot be read is
-    # rejected too instead of holding attention forever
-    mismatch_tau: float = 100.0
-    # sub-sustaining self-excitation (-5 + 4.5 < 0): the mismatch outlasts the attended
-    # features by ~150 ms, the time the IOR needs to grow over a whole plate
+    # a fixation (saccade CoS, -5 + 6 = +1) without a match: slower (crosses 0 ~230 ms after
+    # the CoS) than the match chain (CoS -> FVF -> features -> match -> search CoS, ~120 ms);
+    # it needs no attended feature, so an object whose colour or shape cannot be read, or a
+    # fixation on nothing, is rejected too instead of holding the search forever
+    mismatch_tau: float = 130.0
+    # sub-sustaining self-excitation (-5 + 4.5 < 0): the mismatch outlasts the fixation by
+    # ~150 ms, the time the IOR needs to grow over a whole plate
     mismatch_self_excitation: float = 4.5
-    mismatch_attention_gain: float = 6.0
+    mismatch_fixation_gain: float = 6.0
     mismatch_cos_inhibition: float = 10.0  # a match vetoes the mismatch
     release_inhibition: float = 8.0  # mismatch -> FVF and saccade CoS: attention moves on
     done_inhibition: float = 8.0  # search CoS / failure -> saccade intention: no more looking

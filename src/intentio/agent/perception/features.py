@@ -7,7 +7,7 @@ from __future__ import annotations
 from intentio.dft import ComponentMultiply, Convolution, ExpSigmoid, GaussKernel, Projection
 from intentio.world.palette import SHAPES
 
-from .parts import Parts, expand, gain, gauss, peak
+from .parts import Parts, expand, gain, gauss
 
 
 def add_cues(b: Parts) -> None:
@@ -84,7 +84,7 @@ def add_attention(b: Parts) -> None:
 
 def add_match(b: Parts) -> None:
     """One match node per feature (attended x cue), the search CoS (all match) and the
-    mismatch node (attention without a match)."""
+    mismatch node (a fixation without a match)."""
     p = b.p
     b.node("match_colour")
     b.node("match_shape")
@@ -108,5 +108,5 @@ def add_match(b: Parts) -> None:
     b.link("match_colour", "search_cos", gain(p.search_match_gain))
     b.link("match_shape", "search_cos", gain(p.search_match_gain))
     b.node("mismatch", tau=p.mismatch_tau, self_excitation=p.mismatch_self_excitation)
-    b.link("fvf", "mismatch", peak(2), gain(p.mismatch_attention_gain))
+    b.link("saccade.cos", "mismatch", gain(p.mismatch_fixation_gain))
     b.link("search_cos", "mismatch", gain(-p.mismatch_cos_inhibition))

@@ -28,7 +28,7 @@ which forms at the fovea. A target that the camera reaches but cannot fixate for
 (``saccade.stall``, beyond the paper) is inhibited like an inspected one. Attended features
 are the FVF-gated sums of the retinal maps. Match
 nodes multiply attended and cued features; both matching fire ``search_cos`` (port ``match``).
-Attention without a match fires ``mismatch``: IOR at the attended location, FVF and
+A fixation without a match fires ``mismatch``: IOR at the attended object, FVF and
 saccade CoS released, the next saccade follows. ``failure`` rises when the search is on and the
 priority map holds no candidate for ~0.4 s: the search ends not found.
 """

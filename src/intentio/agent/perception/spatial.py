@@ -86,6 +86,13 @@ def add_outcome(b: Parts) -> None:
         ComponentMultiply(b.name("ior.near")),
         gain(p.ior_mismatch_gain),
     )
+    b.link(
+        "mismatch",
+        "ior",
+        expand(table),
+        ComponentMultiply(b.name("table.gaze")),
+        gain(p.ior_gaze_gain),
+    )
     b.link("mismatch", "fvf", expand(b.fovea), gain(-p.release_inhibition))
     b.link("mismatch", "saccade.cos", gain(-p.release_inhibition))
     b.node("failure", tau=p.failure_tau, self_excitation=p.failure_self_excitation)
