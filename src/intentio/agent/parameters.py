@@ -62,6 +62,32 @@ class ConceptParameters:
             raise ValueError("ConceptParameters: need max_actions >= 1 and max_objects >= 2")
 
 
+# --- sensor front end (agent/io): pixels and depth to field inputs -------------------------
+@dataclass(frozen=True)
+class VisionParameters:
+    """Thresholds of the sensor front end (agent/io). Lengths in metres, angles in degrees.
+
+    Foreground is decided from depth first (height above the table plane) and then colour:
+    the palette's colours have HSV saturation > 0.8, the table 0.08 and the robot's links,
+    pads and camera mast are grey (saturation <= 0.17), so a saturation floor between them
+    excludes the robot from pixels alone."""
+
+    foreground_height: float = 0.005  # above the table top: object, not table (brief: ~5 mm)
+    min_saturation: float = 0.35  # between the robot's grey (<= 0.17) and the palette (> 0.8)
+    min_value: float = 0.08  # HSV value below which a pixel's saturation is noise
+    table_tolerance: float = 0.005  # a ray hitting below z = -5 mm missed the table (floor)
+    depth_jump: float = 0.015  # neighbours this far apart in depth: an occluding edge
+    hue_jump: float = 12.0  # neighbours this far apart in hue: a colour edge (palette: >= 25)
+    min_blob_area: float = 2e-4  # m^2 seen (2 cm^2): smaller fragments get no shape
+    top_view_cell: float = 0.004  # cell of a blob's top-view height map (about 2 px at 320x240)
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.min_saturation < 1.0:
+            raise ValueError("VisionParameters.min_saturation must lie in (0, 1)")
+        if self.foreground_height <= 0 or self.top_view_cell <= 0 or self.depth_jump <= 0:
+            raise ValueError("VisionParameters: heights, jumps and cells must be > 0")
+
+
 # -- index memory ---------------------------------------------------------------------------
 @dataclass(frozen=True)
 class IndexMemoryParameters:
@@ -73,14 +99,18 @@ class IndexMemoryParameters:
     tau: float = 50.0
     noise: float = 0.05  # small: a stored location must not wander over a whole plan (~60 s)
     beta: float = 100.0  # AbsSigmoid steepness, as the concept nodes
-    # Mexican hat within each slice (sigma 0 along the index: slices do not interact). Scanned
-    # on the 1 cm grid: 20 / 15 holds a peak of ~60 samples (4 cm across, an object) for > 3 s
-    # without inputs and without spreading; weaker excitation (12 / 6) lets it decay, weaker
-    # inhibition (20 / 8) lets it spread over the table
-    excitation: float = 20.0
+    # Mexican hat within each slice (sigma 0 along the index: slices do not interact), plus an
+    # inhibition by the slice's own total output, so that a write held on for seconds cannot
+    # spread: with index and gate on, the whole slice sits at -1 and a kernel that is net
+    # excitatory for wide peaks (the first choice, 20 / 15 without the slice term) spread over
+    # the table within 2.4 s. Scanned on the 1 cm grid: 35 / 15 with 0.1 per sample of output
+    # holds a ~60-sample peak (an object, 4 cm across) at its place (< 1 mm) for 3 s after a
+    # write of 0.4 s or of 3 s; with the slice term, 20 / 15 let the peak decay.
+    excitation: float = 35.0
     excitation_sigma: float = 2.0
     inhibition: float = 15.0
     inhibition_sigma: float = 5.0
+    slice_inhibition: float = 0.1  # per unit of output summed over the slice
     # a write is a three-way AND: index (ridge over space) + location (ridge over indices) +
     # gate (homogeneous); 2 each reaches -5 + 6 = +1 only where all three coincide
     write_gain: float = 2.0
@@ -98,6 +128,206 @@ class IndexMemoryParameters:
                 "IndexMemoryParameters: write_gain must make only the AND of all three write "
                 f"inputs supra-threshold (2 x gain < {-self.resting_level} < 3 x gain)"
             )
+
+
+# -- relations ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RelationParameters:
+    """Spatial relations (MODEL.md 6): templates, the coordinate transform, the location
+    field and the geometry that judges a placement. Times in ms, lengths in metres of the table
+    frame (converted to samples by the table grid), angles in radians, gains in activation
+    units."""
+
+    # -- template geometry (cedar SpatialTemplate: Gaussian over angle and log distance) -----
+    # centre-to-centre distance of a placement beside the reference: 1.5 object widths, so a
+    # banana (footprint radius 6.3 cm) beside a plate (7 cm) still leaves a gap of ~2 cm
+    object_width: float = 0.10
+    preferred_distance: float = 0.15
+    angular_sigma: float = 0.35  # MODEL.md 6.2 simulated check: one peak within ~10 deg
+    # log units: the cone's weight halves at 0.6x and 1.7x the distance; 0.3 was too narrow
+    # for a placement to move past an object lying at the preferred place (no peak formed)
+    radial_sigma: float = 0.45
+    # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
+    # (radius ~5 cm) as strong as the cones' (equal transform peaks)
+    spot_sigma: float = 0.05
+    # offsets covered by the template field (61 x 61 at 1 cm); the cones fall to 0.3 there
+    template_radius: float = 0.30
+    # -- input-driven fields: template (the selected template, what the transform convolves),
+    # reference (the recalled reference location) and occupancy --------------------------------
+    input_tau: float = 20.0
+    template_resting_level: float = -5.0
+    template_gain: float = 8.0  # a template's peak reaches -5 + 8 = +3 (logistic 0.95)
+    template_beta: float = 1.0  # logistic steepness: graded, so the best offset stays marked
+    reference_gain: float = 6.0  # a recalled peak (output ~1) reaches -5 + 6 = +1
+    # -- location field: selective, one peak (MODEL.md 6.2 check: h -5, kernel 6 sigma 3
+    # samples, global -0.05, tau 50) -----------------------------------------------------
+    resting_level: float = -5.0
+    tau: float = 50.0
+    beta: float = 100.0
+    noise: float = 1.0  # breaks the symmetry of next_to's ring
+    excitation: float = 6.0
+    excitation_sigma: float = 0.03  # m (3 samples of the 1 cm grid)
+    global_inhibition: float = -0.05
+    # the transform's peak for a recalled reference peak of `reference_radius`: below threshold
+    # alone; the Place boost (3.5) lifts it to +3 so only an intended placement forms a peak
+    transform_amplitude: float = 4.5
+    reference_radius: float = 0.05  # a recalled index-memory peak: ~90 output samples (measured)
+    boost_gain: float = 3.5
+    # occupied places (input-driven field): an object's footprint (output ~1) reaches
+    # -5 + 6 = +1, the reference's own footprint is cancelled by its recalled location (-6);
+    # the output, blurred so the placed object's centre keeps its radius away, inhibits
+    occupancy_gain: float = 6.0
+    occupancy_inhibition: float = 12.0
+    occupancy_sigma: float = 0.025
+    # -- CoS node: on while the location field holds a peak --------------------------------
+    # slow: the CoS rises ~125 ms after the first peak, when the competition between places
+    # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
+    cos_tau: float = 100.0
+    cos_gain: float = 7.0  # max output of a peak (~1) reaches -5 + 7 = +2; rest (1e-3) cannot
+    # -- evaluation from ground truth (report), not used by the network --------------------
+    angular_tolerance: float = 0.5236  # 30 deg around the relation's axis (MODEL.md 6.3)
+    on_top_tolerance: float = 0.03  # target centre this close to the reference's centre
+
+    def __post_init__(self) -> None:
+        if not 0 < self.object_width <= self.preferred_distance <= 2 * self.object_width:
+            raise ValueError(
+                "RelationParameters: preferred_distance must lie between one and two "
+                f"object widths ({self.object_width} .. {2 * self.object_width} m), got "
+                f"{self.preferred_distance}"
+            )
+        if self.template_radius <= self.preferred_distance:
+            raise ValueError(
+                "RelationParameters: template_radius must exceed preferred_distance "
+                f"({self.template_radius} <= {self.preferred_distance}); the templates "
+                "would be cut off before their preferred distance"
+            )
+        peak = self.resting_level + self.transform_amplitude
+        if peak >= 0 or peak + self.boost_gain <= 0:
+            raise ValueError(
+                "RelationParameters: the transform alone must stay below threshold and reach "
+                f"it with the boost (resting {self.resting_level}, transform "
+                f"{self.transform_amplitude}, boost {self.boost_gain})"
+            )
+
+
+# -- scene memory ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SceneMemoryParameters:
+    """Scene memory (MODEL.md 4.1, 5): space x hue working memory on the table plane with the
+    three-layer change detection of Johnson et al. (2009): contrast field CF (u), shared
+    inhibition (v), working memory WM (w), all (rows, cols, hue) on a coarse table grid.
+
+    Times in ms (the cosivina preset's 20 / 5 steps become 60 / 20 ms, keeping tau_u / tau_v
+    about 3); gains in activation units; widths in samples (hue samples of 360 / hue_samples
+    degrees). Kernels have sigma 0 across space: every table sample is its own 1-D hue field
+    with the preset's dynamics, so an object's memory peak does not depend on its size and two
+    objects side by side do not interact; space enters through the inputs and through
+    memory's inhibition of CF, which reaches the neighbouring samples.
+    """
+
+    # m per sample of the scene-memory grid: 3.3 cm, 18 x 15 on the 0.6 x 0.5 m table (27 k
+    # neurons with 24 hues; 2.5 cm would be 48 k; 5 cm (12 k) merges neighbouring objects and
+    # misses orange -> yellow)
+    resolution: float = 0.1 / 3
+    # 15 deg each: the palette's neighbours (24-46 deg apart) are 1.6-3 samples apart; with 16
+    # samples orange -> yellow was no change, and blue -> purple failed with a narrow hue peak
+    hue_samples: int = 24
+    resting_level: float = -5.0
+    beta: float = 4.0  # logistic, the preset's
+    # -- gates: the attended place (2-D) and the attended hue (1-D), each the AND of the
+    # perception port and the attention node: -5 + 4 + 4 = +3 with both, -1 with one
+    gate_tau: float = 20.0
+    gate_gain: float = 4.0
+    gate_noise: float = 0.05
+    attending_gain: float = 10.0  # the attention detector's output (0..1) into the node: -5 + 10
+    # -- the three layers
+    tau_contrast: float = 60.0
+    tau_inhibition: float = 20.0
+    tau_memory: float = 60.0
+    noise_contrast: float = 0.5  # the preset's 2 / 1 / 2 per sqrt(step) would be ~4x larger
+    noise_inhibition: float = 0.0  # in ms units; little noise keeps stored hues in place
+    noise_memory: float = 0.5
+    # Each ridge (place, hue) brings a stimulus of 9 (the preset's test amplitude 8-10); CF rests
+    # at resting_level - stimulus, so one ridge alone leaves it at rest and only the
+    # intersection (the attended object) is a stimulus
+    stimulus: float = 9.0
+    memory_input: float = 0.2  # a_w: WM takes a fifth of the stimulus directly
+    hue_sigma_contrast: float = 0.7  # the preset's sigma 3 for a stimulus of sigma 3 ...
+    hue_sigma_excitation: float = 1.2  # ... 5 (u -> w) ...
+    # u -> v and w -> v (the preset's 5 too); 0 (pointwise, two fewer 3-D convolutions per
+    # step) passed the scripted scans but lost a recolouring in the world
+    hue_sigma_to_inhibition: float = 1.2
+    # ... 10 (scaled: 2.3) narrowed to 1.2, so a hue 2 samples (30 deg) from a remembered one
+    # breaks through CF (every neighbouring palette hue does)
+    hue_sigma_local_inhibition: float = 1.2
+    # w -> u (the preset has 0): memory inhibits contrast at its hue in its own and the
+    # neighbouring places (as wm_s -> con_s -8 in Schneegans et al. 2016), so seeing an object
+    # again from another angle (its outline falls on other samples) is no change; narrow in hue
+    # so a neighbouring palette hue still is one (measured in the world: without it,
+    # refixations were changes; through v instead, CF's own peaks became too brief)
+    memory_to_contrast: float = 40.0
+    space_sigma_memory_to_contrast: float = 1.0
+    hue_sigma_memory_to_contrast: float = 0.5
+    hue_sigma_memory_inhibition: float = 4.7  # ... 20, scaled to a hue peak of ~0.7 samples
+    contrast_excitation: float = 15.0  # u -> u
+    contrast_to_inhibition: float = 10.0  # u -> v
+    # u -> w: a change writes memory (the preset has 20; 40 lets the new hue of a recoloured
+    # object form against the erase and the old peak's inhibition; scanned on the palette's
+    # neighbouring hues: 20-30 left red -> orange between the two)
+    contrast_to_memory: float = 40.0
+    inhibition_to_contrast: float = 20.0  # v -> u: what memory holds is no contrast
+    inhibition_to_memory: float = 35.0  # v -> w
+    memory_to_inhibition: float = 12.5  # w -> v
+    memory_excitation: float = 25.0  # w -> w: self-sustained
+    # one hue per place (Schneegans et al. 2016's wm_c): memory's output summed over hue at a
+    # place inhibits every hue there, so the new hue of a recoloured object, driven by CF,
+    # pushes out the old one
+    hue_competition: float = 2.5  # scanned: 2-3 work; 4 breaks the peaks themselves
+    # -- change node: peak detector on CF (the maximum of its output, so an object of any size
+    # counts), no self-excitation: it follows the contrast peak and ends with it
+    change_tau: float = 20.0
+    # -5 + 12 f(u) > 0 once a CF sample is near threshold: contrast peaks of new objects are
+    # brief (memory takes them over and inhibits CF), 7 missed some in the world
+    change_gain: float = 12.0
+    # -- erase: the AND of the change node and the attended place (2-D, gate_gain each) inhibits
+    # memory at that place for every hue, as a pulse (MODEL.md 5.3: transient): erase_done
+    # follows the change node and ends it after ~erase_duration_tau * ln(7 / 2) ~ 100 ms, so the
+    # new hue, driven by CF, forms after the old one is gone even while CF still signals a
+    # change at the object's rim. Scanned on every pair of neighbouring palette hues and on
+    # recolourings in two world layouts: erase 8-10 with tau 60-100 ms work; erase 12 erased
+    # new objects, a persistent (non-pulsed) erase lost a recoloured cyan block
+    erase_inhibition: float = 9.0
+    erase_duration_tau: float = 80.0
+    erase_done_gain: float = 7.0  # -5 + 7 f(change): erase_done rises while a change lasts
+    erase_done_inhibition: float = 10.0  # ... and then holds the erase down (-5 + 8 - 10 < 0)
+    # -- vacancy: table seen without an object at a place (fraction of the place's pixels);
+    # -5 + 7 * 0.75 > 0: three quarters of a place must be table to erase it
+    vacancy_tau: float = 20.0
+    vacancy_gain: float = 7.0
+    vacancy_inhibition: float = 10.0
+    # ... and takes the place out of the attended place: cells at an object's rim that show
+    # mostly table must not make a contrast peak that memory may not take (measured in the
+    # world: the change node then stayed on and its erase wiped the object itself)
+    vacancy_to_place: float = 8.0
+    # -- recall: cue hue AND memory (3-D, no interaction) -> place of a remembered match (2-D)
+    recall_tau: float = 20.0
+    recall_gain: float = 4.0  # -5 + 4 + 4 = +3 with both, -1 with one; a weak cue still passes
+    recall_place_gain: float = 6.0  # summed over hue into the 2-D recall field
+    recall_noise: float = 0.05
+
+    def __post_init__(self) -> None:
+        if not self.resolution > 0 or self.hue_samples < 4:
+            raise ValueError(
+                "SceneMemoryParameters: resolution must be > 0 m and hue_samples >= 4, got "
+                f"{self.resolution} and {self.hue_samples}"
+            )
+        for name in ("gate_gain", "recall_gain"):
+            gain = getattr(self, name)
+            if not gain < -self.resting_level < 2 * gain:
+                raise ValueError(
+                    f"SceneMemoryParameters: {name} = {gain} must make only the AND of two "
+                    f"inputs supra-threshold ({gain} < {-self.resting_level} < 2 x {gain})"
+                )
 
 
 # -- perception & attention (visual search) -------------------------------------------------
@@ -308,29 +538,3 @@ class SearchParameters:
     standin_index: int = 0  # the object index the search writes to in index memory
     max_objects: int = 4  # index memory slices
     end_threshold: float = 0.5  # a CoS / failure node output above this ends the run
-
-
-# --- sensor front end (agent/io): pixels and depth to field inputs -------------------------
-@dataclass(frozen=True)
-class VisionParameters:
-    """Thresholds of the sensor front end (agent/io). Lengths in metres, angles in degrees.
-
-    Foreground is decided from depth first (height above the table plane) and then colour:
-    the palette's colours have HSV saturation > 0.8, the table 0.08 and the robot's links,
-    pads and camera mast are grey (saturation <= 0.17), so a saturation floor between them
-    excludes the robot from pixels alone."""
-
-    foreground_height: float = 0.005  # above the table top: object, not table (brief: ~5 mm)
-    min_saturation: float = 0.35  # between the robot's grey (<= 0.17) and the palette (> 0.8)
-    min_value: float = 0.08  # HSV value below which a pixel's saturation is noise
-    table_tolerance: float = 0.005  # a ray hitting below z = -5 mm missed the table (floor)
-    depth_jump: float = 0.015  # neighbours this far apart in depth: an occluding edge
-    hue_jump: float = 12.0  # neighbours this far apart in hue: a colour edge (palette: >= 25)
-    min_blob_area: float = 2e-4  # m^2 seen (2 cm^2): smaller fragments get no shape
-    top_view_cell: float = 0.004  # cell of a blob's top-view height map (about 2 px at 320x240)
-
-    def __post_init__(self) -> None:
-        if not 0.0 < self.min_saturation < 1.0:
-            raise ValueError("VisionParameters.min_saturation must lie in (0, 1)")
-        if self.foreground_height <= 0 or self.top_view_cell <= 0 or self.depth_jump <= 0:
-            raise ValueError("VisionParameters: heights, jumps and cells must be > 0")
