@@ -111,6 +111,7 @@ def test_height_matches_the_true_top(fixations):
         true_top = 2.0 * state.position[2]  # objects rest on the table
         assert abs(features.height[cells_of(blob, obs, features)].max() - true_top) < 0.01
         assert abs(blob.height - true_top) < 0.01, state.name
+        assert np.all(features.blob_height[cells_of(blob, obs, features)] == blob.height)
 
 
 def test_table_location_of_objects(fixations):
@@ -146,8 +147,21 @@ def test_empty_table_has_no_saliency_and_the_robot_is_ignored():
     assert features.saliency.max() == 0.0
     assert features.hue.max() == 0.0 and features.height.max() == 0.0
     assert features.shape.max() == 0.0 and features.blobs == ()
+    assert features.blob_height.max() == 0.0
     table = features.table_xy[np.isfinite(features.table_xy[..., 0])]
     assert np.all(np.abs(table[:, 0]) <= 0.31) and np.all(np.abs(table[:, 1]) <= 0.26)
+
+
+def test_objects_partly_hidden_by_the_robot_are_flagged():
+    scene = parse_scene_text(
+        "objects: [{shape: cube, color: blue, position: [0.24, -0.2]},"
+        " {shape: sphere, color: red, position: [0.1, -0.1]}]"
+    )
+    world = World(scene, width=SIZE[0], height=SIZE[1])
+    obs = look(world, (0.24, -0.2, 0.0))  # the cube stands behind the gripper's finger
+    world.close()
+    flags = {b.shape: b.occluded for b in classify_blobs(obs)}
+    assert flags == {"cube": True, "sphere": False}
 
 
 def test_shape_accuracy_on_held_out_layouts():
@@ -174,7 +188,8 @@ def test_features_of_all_blobs_at_once_equal_the_one_blob_reference(fixations):
     assert len(found) >= 2
     for k, label in enumerate(found.labels):
         rows, cols = np.nonzero(seg.labels == label)
-        reference, _ = blob_features(seg.points(rows, cols), found.cells[k])
+        sample = (rows % found.stride == 0) & (cols % found.stride == 0)
+        reference, _ = blob_features(seg.points(rows[sample], cols[sample]), found.cells[k])
         np.testing.assert_allclose(found.features[k], reference, rtol=1e-9, atol=1e-12)
 
 
@@ -216,3 +231,21 @@ def test_bad_inputs_are_named():
 
 def test_every_palette_colour_is_covered():
     assert sorted(c for _, c, _ in ALL_COLOURS) == sorted(COLOURS)
+
+
+def test_shipped_training_data_is_reproduced_by_the_training_script():
+    from importlib import resources
+
+    from intentio.agent.io.train_shapes import collect, main
+
+    with resources.as_file(resources.files("intentio.agent.io") / "shape_features.npz") as path:
+        shipped = dict(np.load(path))
+    again = collect([0], tuple(int(v) for v in shipped["image_size"]))
+    mine = shipped["layouts"] == 0
+    assert mine.sum() == len(again["labels"]) > 0
+    np.testing.assert_array_equal(again["labels"], shipped["labels"][mine])
+    np.testing.assert_allclose(again["features"], shipped["features"][mine], rtol=1e-9)
+    assert tuple(shipped["feature_names"]) == FEATURE_NAMES
+    assert set(shipped["labels"][shipped["train"]]) == set(range(len(SHAPES)))
+    assert not set(shipped["layouts"].tolist()) & set(TEST_SEEDS)
+    assert main(["--seed", str(TEST_SEEDS[0]), "--layouts", "1", "--out", "/dev/null"]) == 2
