@@ -130,3 +130,25 @@ def test_cli_search_prints_json_and_writes_its_files(tmp_path):
         app, ["agent", "search", str(tmp_path / "none.yaml"), "--cue", "red", "cube"]
     )
     assert result.exit_code == 2 and "none.yaml" in result.output
+
+
+@pytest.mark.slow
+def test_a_target_in_scene_memory_is_found_with_fewer_saccades(fast_backend):
+    # MODEL.md 4.3 test 4: the search for the green cube visits several objects; the yellow
+    # plate, seen on the way, is then out of view. Searched next, scene memory's recall of
+    # its hue leads the first saccade to it; without scene memory the search starts over.
+    from intentio.agent.search import next_search
+
+    saccades = {}
+    for with_memory in (True, False):
+        world = World.from_scene(FIG1)
+        first = run_search(world, ("green", "cube"), seed=0, max_time_ms=12000,
+                           backend=fast_backend, scene_memory=with_memory)  # fmt: skip
+        assert first.found and len(first.saccades) >= 3
+        next_search(world, first.network, ("yellow", "plate"), index=1)
+        second = run_search(world, ("yellow", "plate"), max_time_ms=12000, network=first.network)
+        assert second.found and nearest(world, second.saccades[-1].target) == "yellow_plate"
+        truth = next(t for t in world.ground_truth() if t.name == "yellow_plate").position
+        assert np.hypot(second.location[0] - truth[0], second.location[1] - truth[1]) < 0.03
+        saccades[with_memory] = len(second.saccades)
+    assert saccades[True] == 1 and saccades[True] < saccades[False]

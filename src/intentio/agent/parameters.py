@@ -383,6 +383,9 @@ class PerceptionParameters:
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
     trace_build: float = 40.0
     trace_decay: float = 1e7
+    # the IOR belongs to one search: its trace holds the IOR field only through the search
+    # intention (a product), so when the task drops the field goes off and the trace decays
+    ior_trace_decay: float = 500.0
     guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition
     # scene memory recalls remembered objects that match the cue: alone (out of view) it forms
     # a peak (-5 + 8 > 0) that beats a plain seen object (6), as seen + guidance (9) would
@@ -491,7 +494,8 @@ class PerceptionParameters:
     failure_tau: float = 200.0  # the failure node crosses 0 ~360 ms after the last candidate
     failure_task_gain: float = 6.0
     failure_candidate_inhibition: float = 8.0  # any priority peak holds it at -7
-    failure_self_excitation: float = 8.0  # once on, it stays while the task is on
+    # once on, it stays while the task is on (-5 + 6 + 4.5 > 0) and releases without it
+    failure_self_excitation: float = 4.5
 
     @property
     def periphery(self) -> tuple[int, int]:
@@ -538,3 +542,4 @@ class SearchParameters:
     standin_index: int = 0  # the object index the search writes to in index memory
     max_objects: int = 4  # index memory slices
     end_threshold: float = 0.5  # a CoS / failure node output above this ends the run
+    task_gap: float = 400.0  # ms without the search task between two searches (next_search)

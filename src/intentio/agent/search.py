@@ -17,14 +17,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from intentio.dft import Architecture, Boost, ExternalInput, Recorder
+from intentio.dft import Architecture, ExternalInput, Projection, Recorder
 from intentio.dft.numba_stepper import numba_available
 from intentio.plans import vocabulary
 
 from .index_memory import IndexMemory, build_index_memory
+from .io.vacancy import vacancy_evidence
 from .parameters import IndexMemoryParameters, PerceptionParameters, SearchParameters
 from .perception import Perception, PerceptionInterface, build_perception
 from .ports import OutputPort, wire
+from .scene_memory import SceneMemory, build_scene_memory, recall_on_table_grid
 from .table_grid import TableGrid
 
 
@@ -40,19 +42,6 @@ class Fixation:
     shape: str | None = None
     height: float | None = None
     match: bool | None = None  # search CoS (True) or mismatch (False) during this fixation
-
-    def as_dict(self) -> dict:
-        """JSON-ready form (the CLI's saccade entries)."""
-        return {
-            "time_ms": self.time_ms,
-            "pan": self.pan,
-            "tilt": self.tilt,
-            "match": bool(self.match),
-            "target": list(self.target),
-            "hue": self.hue,
-            "shape": self.shape,
-            "height": self.height,
-        }
 
 
 @dataclass
@@ -79,6 +68,7 @@ class SearchNetwork:
     index_memory: IndexMemory
     interface: PerceptionInterface
     params: SearchParameters
+    scene_memory: SceneMemory | None = None
 
 
 def cue_vector(colour: str | None, shape: str | None, strength: float = 1.0) -> np.ndarray:
@@ -102,8 +92,10 @@ def build_search(
     perception_params: PerceptionParameters | None = None,
     memory_params: IndexMemoryParameters | None = None,
     backend: str | None = None,
+    scene_memory: bool = False,
 ) -> SearchNetwork:
-    """Perception + index memory + the labelled stand-ins for the conceptual structure."""
+    """Perception + index memory (+ scene memory) + the labelled stand-ins for the
+    conceptual structure."""
     s = params or SearchParameters()
     if backend is None:
         backend = "numba" if numba_available() else "numpy"
@@ -114,7 +106,7 @@ def build_search(
     # the search task, the searched object index
     production = arch.add(ExternalInput("standin.production", (len(vocabulary.object_concepts()),)))
     production.value = cue_vector(*cue, strength=s.standin_production)
-    arch.add(Boost("standin.task", strength=s.standin_production))
+    arch.add(ExternalInput("standin.task")).value = s.standin_production
     index = arch.add(ExternalInput("standin.index", (s.max_objects,)))
     index.value = np.eye(s.max_objects)[s.standin_index]
     arch.add(ExternalInput("standin.read", (s.max_objects,)))  # nothing read during a search
@@ -125,14 +117,76 @@ def build_search(
     wire(arch, OutputPort("standin.read"), memory.inputs["read.reach"])
     wire(arch, perception.outputs["attended_location"], memory.inputs["location"])
     wire(arch, perception.outputs["match"], memory.inputs["gate"])
+    scene = _add_scene_memory(arch, grid, perception) if scene_memory else None
     interface = PerceptionInterface(arch, perception, fixation_height=s.fixation_height)
-    return SearchNetwork(arch, perception, memory, interface, s)
+    return SearchNetwork(arch, perception, memory, interface, s, scene)
+
+
+def _add_scene_memory(arch: Architecture, grid: TableGrid, perception: Perception) -> SceneMemory:
+    """Scene memory fed by what perception attends; its recall of cued hues into the priority
+    map. ``sensors.empty`` (bare table seen, host-set each tick) lets it forget moved objects."""
+    scene = build_scene_memory(arch, None, grid, perception.params.hue_samples)
+    arch.add(ExternalInput("sensors.empty", grid.shape))
+    out = perception.outputs
+    wire(arch, out["attended_location"], scene.inputs["attended_location"])
+    wire(arch, out["attended_colour"], scene.inputs["attended_hue"])
+    wire(arch, out["attention"], scene.inputs["attending"], Projection((None, None), (), "max"))
+    wire(arch, out["cue_colour"], scene.inputs["cue_hue"])
+    wire(arch, OutputPort("sensors.empty"), scene.inputs["empty"])
+    wire(arch, scene.outputs["recall"], perception.inputs["recall"], recall_on_table_grid(scene))
+    return scene
 
 
 def memory_location(network: SearchNetwork) -> tuple[float, float] | None:
     """Table (x, y) of the index-memory peak in the searched slice (an observation)."""
     memory = network.arch[network.index_memory.outputs["memory"].element].output
-    return network.index_memory.grid.centroid(memory[network.params.standin_index])
+    index = int(np.argmax(network.arch["standin.index"].value))  # the slice being written
+    return network.index_memory.grid.centroid(memory[index])
+
+
+def default_encoder(params: PerceptionParameters | None = None) -> Callable:
+    """The vision front end at the perception fields' resolution."""
+    from intentio.agent.io import encode_observation
+
+    p = params or PerceptionParameters()
+
+    def encoder(obs):
+        return encode_observation(obs, grid=tuple(p.retina), n_hue=p.hue_samples)
+
+    return encoder
+
+
+def _tick(world, net: SearchNetwork, encoder: Callable):
+    """One control period: sense, think, act. Returns the observation it started from."""
+    arch, s = net.arch, net.params
+    obs = world.observe()
+    features = encoder(obs)
+    net.interface.sense(features, obs)
+    if net.scene_memory is not None:  # sensor encoding for scene memory: bare table seen
+        arch["sensors.empty"].value = vacancy_evidence(
+            features.table_xy, features.saliency, net.perception.grid
+        )
+    arch.run(duration=s.control_period)
+    command = net.interface.saccade_command()
+    if command is not None:
+        world.command(camera=command)
+    world.step(s.control_period)
+    return obs
+
+
+def next_search(world, net: SearchNetwork, cue, index: int, encoder: Callable | None = None):
+    """Switch a network to a new cue and object index the way the conceptual structure's
+    production would (labelled stand-in): the search task drops for ``task_gap`` ms (which ends
+    the last search's CoS, failure and inhibition of return), then comes back with the new cue.
+    Scene memory and the memory of what was seen stay."""
+    encoder = encoder or default_encoder(net.perception.params)
+    s = net.params
+    net.arch["standin.task"].value = 0.0
+    for _ in range(round(s.task_gap / s.control_period)):
+        _tick(world, net, encoder)
+    net.arch["standin.production"].value = cue_vector(*cue, strength=s.standin_production)
+    net.arch["standin.index"].value = np.eye(s.max_objects)[index]
+    net.arch["standin.task"].value = s.standin_production
 
 
 def run_search(
@@ -146,18 +200,19 @@ def run_search(
     record: tuple[str, ...] = (),
     keep_frames: bool = False,
     backend: str | None = None,
+    scene_memory: bool = False,
+    network: SearchNetwork | None = None,
 ) -> SearchResult:
-    """Search the world for the cued object; see the module docstring."""
-    if encoder is None:
-        from intentio.agent.io import encode_observation
-
-        p = perception_params or PerceptionParameters()
-
-        def encoder(obs):
-            return encode_observation(obs, grid=tuple(p.retina), n_hue=p.hue_samples)
-
-    grid = TableGrid.over_table(world.scene.table.size, 0.01)
-    net = build_search(grid, cue, seed, params, perception_params, backend=backend)
+    """Search the world for the cued object; see the module docstring. With ``network`` (set
+    up for this cue by :func:`next_search`) the search continues in that architecture."""
+    encoder = encoder or default_encoder(perception_params)
+    if network is None:
+        grid = TableGrid.over_table(world.scene.table.size, 0.01)
+        net = build_search(
+            grid, cue, seed, params, perception_params, backend=backend, scene_memory=scene_memory
+        )
+    else:
+        net = network
     arch, io, s = net.arch, net.interface, net.params
     recorder = Recorder(arch, record, interval=s.control_period) if record else None
 
@@ -172,14 +227,8 @@ def run_search(
     elapsed = 0.0
     ended = found = False
     while elapsed < max_time_ms:
-        obs = world.observe()
-        io.sense(encoder(obs), obs)
-        arch.run(duration=s.control_period)
+        obs = _tick(world, net, encoder)
         elapsed += s.control_period
-        command = io.saccade_command()
-        if command is not None:
-            world.command(camera=command)
-        world.step(s.control_period)
         now_fixated = out(ports["fixation"]) > s.end_threshold
         now_mismatch = out(ports["mismatch"]) > s.end_threshold
         if now_fixated and not fixated:

@@ -165,6 +165,8 @@ def build_perception(
         "saccade_target": ("saccade.target", table),
         "fixation": ("saccade.cos", ()),
         "mismatch": ("mismatch", ()),
+        "attention": ("fvf", fovea),  # the attentional foreground (scene memory's "attending")
+        "cue_colour": ("cue_colour", (n_hue,)),  # the searched hue (scene memory's recall cue)
     }
     outputs = {k: OutputPort(b.name(e), shape=s) for k, (e, s) in ports.items()}
     return Perception(prefix, grid, p, inputs, outputs, {s: b.name(s) for s in SENSORS})

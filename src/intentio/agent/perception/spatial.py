@@ -29,9 +29,9 @@ def add_priority(b: Parts) -> None:
         "ior", table, tau=p.ior_tau, kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)]
     )
     b.link("table.saliency", "ior", gain(p.ior_saliency_gain))
-    b.arch.add(Preshape(b.name("ior.trace"), table, p.trace_build, p.trace_decay))
+    b.arch.add(Preshape(b.name("ior.trace"), table, p.trace_build, p.ior_trace_decay))
     b.link("ior", "ior.trace")
-    b.link("ior.trace", "ior", gain(p.ior_memory_gain))
+    b.link("ior.trace", "ior", ComponentMultiply(b.name("search")), gain(p.ior_memory_gain))
     b.link("ior", "priority", Convolution([gauss(-p.ior_gain, p.ior_sigma, 2)]))
     b.link("attended_location", "ior", gain(p.ior_attended_gain))
     b.field("ior.near", table, tau=p.near_tau)
