@@ -2,10 +2,13 @@
 plus absent cues. Prints success rate, false matches, saccades and simulated time to find,
 and the wall time per simulated second (rendering, vision front end, fields, physics).
 
-Run: ``python benchmarks/search.py [--layouts 20] [--objects 6] [--absent 1] [--seed 0]``.
-Pixels go through the vision front end (``intentio.agent.io``); ground truth is used only to
-score. The agent starts with no memory of the scene, at the world's default view (which covers
-about half of the table), so some targets start out of view.
+Run: ``python benchmarks/search.py [--layouts 20] [--objects 6] [--absent 1] [--seed 0]
+[--prior-memory]``. Pixels go through the vision front end (``intentio.agent.io``); ground truth
+is used only to score. Without ``--prior-memory`` every search starts with no memory of the
+scene, at the world's default view (which covers about half of the table), so some targets
+start out of view (column "in view"). With it, scene memory is on and one free-viewing pass
+(no cue, until the failure node ends it) precedes the searches, which then run one after the
+other in the same network (:func:`intentio.agent.search.next_search`).
 """
 
 from __future__ import annotations
@@ -17,9 +20,10 @@ import statistics
 import time
 from pathlib import Path
 
-from intentio.agent.search import run_search
+from intentio.agent.parameters import SearchParameters
+from intentio.agent.search import next_search, run_search
 from intentio.plans.vocabulary import COLOURS, SHAPES
-from intentio.world import Scene, SceneError, SceneObject, World, load_scene
+from intentio.world import Scene, SceneError, SceneObject, World, load_scene, world_to_pixel
 from intentio.world.scene import check_scene
 
 FIG1 = Path(__file__).resolve().parents[1] / "examples" / "fig1" / "scene.yaml"
@@ -46,17 +50,35 @@ def random_layout(seed: int, count: int) -> Scene:
             continue
 
 
-def search_all(scene: Scene, label: str, seed: int, absent: int, rows: list) -> None:
+def in_view(world: World, point) -> bool:
+    """Whether a table point is inside the current camera image (scoring only)."""
+    obs = world.observe()
+    u, v, depth = world_to_pixel(point, obs.intrinsics, obs.camera_pose)
+    return bool(depth > 0 and 0 <= u < obs.intrinsics.width and 0 <= v < obs.intrinsics.height)
+
+
+def search_all(scene: Scene, label: str, seed: int, absent: int, rows: list, prior: bool) -> None:
     truth = World(scene).ground_truth()
     present = {(t.color, t.shape) for t in truth}
     cues = [(t.color, t.shape, t) for t in truth]
     rng = random.Random(seed)
     others = [(c, s) for c in COLOURS for s in SHAPES if (c, s) not in present]
     cues += [(c, s, None) for c, s in rng.sample(others, absent)]
-    for colour, shape, target in cues:
+    network = world = None
+    if prior:  # one free-viewing pass fills scene memory; the searches follow in that network
         world = World(scene, seed=seed)
+        params = SearchParameters(max_objects=len(cues))  # one index slice per search
+        network = run_search(world, (None, None), seed=seed, max_time_ms=30000.0,
+                             params=params, scene_memory=True).network  # fmt: skip
+    for k, (colour, shape, target) in enumerate(cues):
+        if prior:
+            next_search(world, network, (colour, shape), index=k)
+        else:
+            world = World(scene, seed=seed)
+        visible = target is not None and in_view(world, target.position)
         start = time.perf_counter()
-        result = run_search(world, (colour, shape), seed=seed, max_time_ms=20000.0)
+        result = run_search(world, (colour, shape), seed=seed, max_time_ms=20000.0,
+                            network=network)  # fmt: skip
         wall = time.perf_counter() - start
         final = result.saccades[-1].target if result.found and result.saccades else None
         correct = (
@@ -73,14 +95,15 @@ def search_all(scene: Scene, label: str, seed: int, absent: int, rows: list) -> 
             "layout": label, "cue": f"{colour} {shape}", "present": target is not None,
             "found": result.found, "correct": correct, "ended": result.ended,
             "saccades": len(result.saccades), "time_ms": result.time_ms, "wall": wall,
-            "error_cm": None if error is None else error * 100,
+            "error_cm": None if error is None else error * 100, "in_view": visible,
         })  # fmt: skip
         r = rows[-1]
         verdict = "found" if r["found"] else ("not found" if r["ended"] else "NO END")
         if r["found"] and not r["correct"]:
             verdict = "FALSE MATCH"
-        print(f"| {label} | {r['cue']} | {'yes' if r['present'] else 'no'} | {verdict} | "
-              f"{r['saccades']} | {r['time_ms']:.0f} | "
+        seen = "-" if target is None else ("yes" if visible else "no")
+        print(f"| {label} | {r['cue']} | {'yes' if r['present'] else 'no'} | {seen} | "
+              f"{verdict} | {r['saccades']} | {r['time_ms']:.0f} | "
               f"{'-' if error is None else f'{error * 100:.1f}'} | "
               f"{wall / (r['time_ms'] / 1000):.2f} |", flush=True)  # fmt: skip
 
@@ -91,6 +114,7 @@ def main() -> None:
     parser.add_argument("--objects", type=int, default=6)
     parser.add_argument("--absent", type=int, default=1, help="absent cues per layout")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--prior-memory", action="store_true", help="scene memory, free view")
     args = parser.parse_args()
     rows: list[dict] = []
     print(
@@ -100,7 +124,7 @@ def main() -> None:
     search_all(load_scene(FIG1), "fig1", args.seed, args.absent, rows)
     for k in range(args.layouts):
         search_all(random_layout(1000 + k, args.objects), f"random {k}", args.seed, args.absent,
-                   rows)  # fmt: skip
+                   rows, args.prior_memory)  # fmt: skip
     present = [r for r in rows if r["present"]]
     absent = [r for r in rows if not r["present"]]
     correct = [r for r in present if r["correct"]]
@@ -112,6 +136,9 @@ def main() -> None:
     print(f"| absent cues ended not found | {sum(r['ended'] and not r['found'] for r in absent)}"
           f" / {len(absent)} |")  # fmt: skip
     print(f"| searches that did not end | {sum(not r['ended'] for r in rows)} |")
+    out_of_view = [r for r in present if not r["in_view"]]
+    print(f"| success, targets starting out of view | "
+          f"{sum(r['correct'] for r in out_of_view)} / {len(out_of_view)} |")  # fmt: skip
     if correct:
         print(f"| median saccades to find | {statistics.median(r['saccades'] for r in correct)} |")
         print(f"| median simulated time to find | "
