@@ -117,11 +117,10 @@ def main() -> None:
     parser.add_argument("--prior-memory", action="store_true", help="scene memory, free view")
     args = parser.parse_args()
     rows: list[dict] = []
-    print(
-        "| layout | cue | present | result | saccades | sim ms | loc. error cm | wall s / sim s |"
-    )
-    print("|---|---|---|---|---:|---:|---:|---:|")
-    search_all(load_scene(FIG1), "fig1", args.seed, args.absent, rows)
+    print("| layout | cue | present | in view | result | saccades | sim ms | loc. error cm "
+          "| wall s / sim s |")  # fmt: skip
+    print("|---|---|---|---|---|---:|---:|---:|---:|")
+    search_all(load_scene(FIG1), "fig1", args.seed, args.absent, rows, args.prior_memory)
     for k in range(args.layouts):
         search_all(random_layout(1000 + k, args.objects), f"random {k}", args.seed, args.absent,
                    rows, args.prior_memory)  # fmt: skip
