@@ -151,4 +151,10 @@ def test_a_target_in_scene_memory_is_found_with_fewer_saccades(fast_backend):
         truth = next(t for t in world.ground_truth() if t.name == "yellow_plate").position
         assert np.hypot(second.location[0] - truth[0], second.location[1] - truth[1]) < 0.03
         saccades[with_memory] = len(second.saccades)
+        # MODEL.md 4.4: the first object's slice keeps its place after gaze moved on (and
+        # writing the second index did not alter it)
+        net = first.network
+        memory = net.arch[net.index_memory.outputs["memory"].element].output
+        kept = net.index_memory.grid.centroid(memory[0])
+        assert kept == pytest.approx(first.location, abs=0.01)
     assert saccades[True] == 1 and saccades[True] < saccades[False]
