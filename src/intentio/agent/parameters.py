@@ -385,7 +385,7 @@ class PerceptionParameters:
     trace_decay: float = 1e7
     # the IOR belongs to one search: its trace holds the IOR field only through the search
     # intention (a product), so when the task drops the field goes off and the trace decays
-    ior_trace_decay: float = 500.0
+    ior_trace_decay: float = 200.0  # after a 400 ms task gap the trace is down to e^-2
     guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition
     # scene memory recalls remembered objects that match the cue: alone (out of view) it forms
     # a peak (-5 + 8 > 0) that beats a plain seen object (6), as seen + guidance (9) would
