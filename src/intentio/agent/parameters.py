@@ -390,7 +390,9 @@ class PerceptionParameters:
     # scene memory recalls remembered objects that match the cue: alone (out of view) it forms
     # a peak (-5 + 8 > 0) that beats a plain seen object (6), as seen + guidance (9) would
     recall_gain: float = 8.0
-    ior_gain: float = 12.0  # IOR beats saliency + guidance + recall (6 + 3 + 3)
+    # IOR beats seen + guidance + recall (6 + 3 + 8) of one object, also where its blur covers
+    # a small object only partly (~0.8 x 24)
+    ior_gain: float = 24.0
     ior_sigma: float = 2.0  # samples; the inhibition reaches ~2 cm past the inspected object
     # -- inhibition of return on the table plane. The field fills the inspected object and
     # only it: local excitation 6 (an edge gets 3, a concave corner 4.5) never lets a region
