@@ -534,3 +534,220 @@ class TransportParameters:
     motor: MotorParameters = MotorParameters()
     index_memory: IndexMemoryParameters = IndexMemoryParameters()
     relations: RelationParameters = RelationParameters()
+
+
+# -- perception & attention (visual search) -------------------------------------------------
+@dataclass(frozen=True)
+class PerceptionParameters:
+    """Perception, attention and the saccade behaviour (MODEL.md 4.1-4.3, 2.2, 7.2).
+
+    Times in ms; gains in activation units (resting level -5, AbsSigmoid unless noted); widths
+    in samples: retina 48 x 64 (one sample = 2 image pixels, ~0.35 deg), hue 10 deg, height
+    1 cm, table plane 1 cm (the shared :class:`TableGrid`). Threshold arithmetic is noted as
+    ``-5 + a + b``; every AND is "each input alone stays below 0, the sum crosses it".
+    """
+
+    retina: tuple[int, int] = (48, 64)  # rows x cols of the vision front end's maps
+    # the periphery (saliency, guidance) is the retina at half resolution (0.7 deg per sample,
+    # still finer than the 1 cm table grid at the table's far edge); the fovea (FVF, attended
+    # features) is the central window at full resolution, wide enough for the largest object
+    # (a 15 cm banana, ~8 deg). Both cut the cost of the hue x space couplings ~4x each
+    periphery_factor: int = 2
+    fovea_window: tuple[int, int] = (24, 32)
+    # cyclic hue, 5 deg per sample: the closest palette hues (orange, yellow) are 23 deg apart;
+    # at 10 deg per sample a match tolerant to one sample of error could not tell them apart
+    hue_samples: int = 72
+    height_samples: int = 20  # attended height over 0 .. height_range
+    height_range: float = 0.2  # m; the tallest palette object is ~0.09 m
+    height_code_sigma: float = 1.0  # samples; population code of a pixel's height
+    # a retinal sample whose pixels are at least this fraction object counts as "object seen
+    # here" on the table plane (vision's saliency is that fraction; edges are partial)
+    object_fraction: float = 0.3
+    resting_level: float = -5.0
+    beta: float = 100.0  # AbsSigmoid steepness (cedar's default)
+    tau: float = 20.0  # fast perceptual fields and switch nodes (MODEL.md 1.5: 20-50 ms)
+    noise: float = 0.1  # cedar's default input noise gain
+    # -- cues (fed by the conceptual structure's production.object through fixed maps)
+    cue_hue_amplitude: float = 9.0  # concept -> hue Gaussian: +4 at the centre, a cue peak
+    cue_hue_sigma: float = 1.5  # 3 samples (15 deg) wide (input > 5 within 1.6 sigma)
+    cue_shape_gain: float = 6.0  # concept -> shape node: -5 + 6 = +1
+    # -- guidance (retinal, logistic so one cued feature gives half, both give all)
+    guidance_resting_level: float = -3.0
+    guidance_beta: float = 1.5  # ExpSigmoid: f(-3) = 0.01, f(0) = 0.5, f(3) = 0.99
+    guidance_colour_gain: float = 3.0  # per unit of sum_h cue(h) x hue map(h)
+    guidance_shape_gain: float = 3.0  # per unit of sum_s cue(s) x shape probability(s)
+    # -- priority map over the table plane (selective; MODEL.md 4.3: c_exc 6-8, sigma 2-3)
+    # selective: one peak (~40 samples) lives on its input (-5 + 6 + 4 - 0.1 x 40 > 0), two
+    # cannot (-5 + 6 + 4 - 0.1 x 80 < 0), a newcomer cannot rise next to it (-5 + 6 - 4 < 0)
+    priority_excitation: float = 4.0
+    priority_sigma: float = 2.0
+    # per active sample: one object's peak (~30-60 samples) costs -3 to -6 everywhere else
+    priority_global_inhibition: float = -0.1
+    priority_noise: float = 0.2  # breaks ties between equal objects; more lets a peak wander
+    saliency_gain: float = 6.0  # a seen object alone: -5 + 6 = +1, free viewing picks it up
+    # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
+    # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
+    trace_build: float = 40.0
+    trace_decay: float = 1e7
+    # the IOR belongs to one search: its trace holds the IOR field only through the search
+    # intention (a product), so when the task drops the field goes off and the trace decays
+    ior_trace_decay: float = 200.0  # after a 400 ms task gap the trace is down to e^-2
+    guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition
+    # scene memory recalls remembered objects that match the cue: alone (out of view) it forms
+    # a peak (-5 + 8 > 0) that beats a plain seen object (6), as seen + guidance (9) would
+    recall_gain: float = 8.0
+    # IOR beats seen + guidance + recall (6 + 3 + 8) of one object, also where its blur covers
+    # a small object only partly (~0.8 x 24)
+    ior_gain: float = 24.0
+    ior_sigma: float = 2.0  # samples; the inhibition reaches ~2 cm past the inspected object
+    # -- inhibition of return on the table plane. The field fills the inspected object and
+    # only it: local excitation 6 (an edge gets 3, a concave corner 4.5) never lets a region
+    # grow over the table (-5 + 4.5 < 0); the seed is the attended location (the FVF on the
+    # table) AND a mismatch on a salient sample (-5 + 1.5 + 3 + 2.5 > 0, any two <= -0.5;
+    # not the priority peak: while the mismatch lasts the priority map re-selects, and every
+    # candidate it touches would be inhibited); while the mismatch lasts the region grows
+    # along the object (edge -5 + 3 + 1.5 + 2.5 > 0; the mismatch is gated by the saliency,
+    # so it does not reach the table); a memory trace holds it (-5 + 6 > 0)
+    ior_tau: float = 10.0  # fast: the region must cover a 15 cm banana within the mismatch
+    ior_excitation: float = 6.0
+    ior_excitation_sigma: float = 1.5
+    ior_saliency_gain: float = 1.5
+    ior_memory_gain: float = 6.0
+    ior_attended_gain: float = 3.0
+    # a mismatch also inhibits the fixated point itself (the sensed gaze, x 6: -5 + 6 > 0), so
+    # a fixation on something without an attended object is not repeated
+    ior_gaze_gain: float = 6.0
+    # the growth is confined to the attended object's surroundings: ``ior.near`` is on within
+    # ~6-9 cm of the attended location (its blur, sigma 4 cm, x 150 crosses 5 there for an
+    # attended footprint of 10-40 cm^2) and decays slowly (tau 50 ms), so the region can grow
+    # after attention has been released, but a neighbouring object touching it in the
+    # saliency map is not swallowed
+    near_tau: float = 50.0
+    near_sigma: float = 4.0
+    near_gain: float = 150.0
+    ior_mismatch_gain: float = 2.5
+    # -- saccade EB (MODEL.md 2.2 template weights)
+    task_gain: float = 6.0  # task -> intention: -5 + 6 = +1
+    cos_inhibition: float = 6.0  # CoS -> intention: back to -5
+    target_priority_gain: float = 3.0  # priority peak + intention boost: -5 + 3 + 3 = +1
+    target_boost: float = 3.0
+    # local excitation smooths the target peak; with the boost everywhere, an edge gets
+    # -5 + 3 + 2 / 2 < 0, so it cannot spread over the table. Slower than the priority map
+    # (tau 80 ms): when the priority peak wanders along a long object while the camera moves,
+    # the target follows smoothly and the camera can settle
+    target_excitation: float = 2.0
+    target_tau: float = 80.0
+    # the target blurred (cedar: 3 x G(sigma 2.5, amp 1.2) = 3.6; 4 here, as the target peak
+    # over a small object covers only part of the blur) + the sensed gaze (3): each alone < 0
+    cos_preshape_gain: float = 4.0
+    cos_preshape_sigma: float = 1.5  # narrower than cedar (2.5): small targets still reach ~3
+    cos_field_excitation: float = 3.0  # cedar's CoS field kernel is 1 (sigma 3); 3 makes the
+    # CoS robust to small targets (edge -5 + 1.5 < 0: it cannot spread)
+    gaze_amplitude: float = 3.5  # sensed gaze point on the table: alone -1.5
+    gaze_sigma: float = 1.5  # samples (cm): the CoS fires within ~2-3 cm
+    cos_task_gain: float = 1.0  # -5 + 1 + 3 = -1: primed by the intention ...
+    cos_intention_gain: float = 3.0
+    cos_field_gain: float = 2.0  # ... and switched on by the CoS field: +1
+    cos_self_excitation: float = 5.0  # -5 + 1 + 5 = +1: the fixation holds after the saccade
+    motion_inhibition: float = 4.0  # per (rad/s) of sensed camera speed: no CoS while moving
+    # beyond the paper: a saccade's condition of failure, a slow field over the table: the
+    # target (+3) with the intention on (+3) and the camera still (minus 4 per rad/s) for
+    # ~0.5 s without a CoS (tau 300 ms) means the target cannot be fixated (an image artefact,
+    # a target beyond reach); there it seeds the IOR (-5 + 6 > 0), and the search moves on
+    stall_tau: float = 300.0
+    stall_target_gain: float = 3.0
+    stall_intention_gain: float = 3.0
+    stall_ior_gain: float = 6.0
+    # -- attention at the fovea (FVF) and the attended features
+    fovea_amplitude: float = 2.0
+    fovea_sigma: float = 4.0  # samples (~1.4 deg): the FVF stays on the fixated object
+    fvf_saliency_gain: float = 2.5  # object at the fovea with the CoS boost: -5+2.5+2+2 = +1.5
+    fvf_boost: float = 2.0  # from the saccade CoS
+    fvf_excitation: float = 4.0
+    fvf_sigma: float = 2.0
+    fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
+    # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
+    # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
+    feature_gain: float = 0.6
+    colour_excitation: float = 4.0  # attended colour: selective (MODEL.md 4.3)
+    colour_sigma: float = 1.0
+    colour_global_inhibition: float = -1.0
+    shape_self_excitation: float = 6.0  # attended shape node array: one winner
+    shape_global_inhibition: float = -5.0
+    height_excitation: float = 4.0
+    height_sigma: float = 1.0
+    height_global_inhibition: float = -1.0
+    # -- match, mismatch, search CoS and condition of failure
+    # attended colour blurred (normalised Gaussian, sigma 1.5 samples = 7.5 deg) times the cue:
+    # an attended peak on the cue's samples gives >= 0.35 x 20 - 5 = +2, one 4 samples
+    # (20 deg) away <= 0.1 x 20 - 5 = -3
+    colour_match_sigma: float = 1.5
+    colour_match_gain: float = 20.0
+    shape_match_gain: float = 6.0  # attended x cued shape: -5 + 6 = +1
+    search_task_gain: float = 1.0  # -5 + 1 + 3 + 3 = +2 only with both matches
+    search_match_gain: float = 3.0
+    search_self_excitation: float = 4.5  # holds at +0.5 while the task is on, -0.5 without
+    # a fixation (saccade CoS, -5 + 6 = +1) without a match: slower (crosses 0 ~230 ms after
+    # the CoS) than the match chain (CoS -> FVF -> features -> match -> search CoS, ~120 ms);
+    # it needs no attended feature, so an object whose colour or shape cannot be read, or a
+    # fixation on nothing, is rejected too instead of holding the search forever
+    mismatch_tau: float = 130.0
+    # sub-sustaining self-excitation (-5 + 4.5 < 0): the mismatch outlasts the fixation by
+    # ~150 ms, the time the IOR needs to grow over a whole plate
+    mismatch_self_excitation: float = 4.5
+    mismatch_fixation_gain: float = 6.0
+    mismatch_cos_inhibition: float = 10.0  # a match vetoes the mismatch
+    release_inhibition: float = 8.0  # mismatch -> FVF and saccade CoS: attention moves on
+    done_inhibition: float = 8.0  # search CoS / failure -> saccade intention: no more looking
+    failure_tau: float = 200.0  # the failure node crosses 0 ~360 ms after the last candidate
+    failure_task_gain: float = 6.0
+    failure_candidate_inhibition: float = 8.0  # any priority peak holds it at -7
+    # once on, it stays while the task is on (-5 + 6 + 4.5 > 0) and releases without it
+    failure_self_excitation: float = 4.5
+
+    @property
+    def periphery(self) -> tuple[int, int]:
+        """Rows x cols of the peripheral fields."""
+        return (self.retina[0] // self.periphery_factor, self.retina[1] // self.periphery_factor)
+
+    def fovea_slices(self) -> tuple[slice, slice]:
+        """Where the fovea window sits in the retina (centred)."""
+        r0 = (self.retina[0] - self.fovea_window[0]) // 2
+        c0 = (self.retina[1] - self.fovea_window[1]) // 2
+        return slice(r0, r0 + self.fovea_window[0]), slice(c0, c0 + self.fovea_window[1])
+
+    def __post_init__(self) -> None:
+        if min(self.retina) < 8 or self.hue_samples < 12 or self.height_samples < 4:
+            raise ValueError(
+                "PerceptionParameters: retina needs >= 8 x 8 samples, hue >= 12, height >= 4"
+            )
+        if any(n % self.periphery_factor for n in self.retina) or any(
+            w > n for w, n in zip(self.fovea_window, self.retina)
+        ):
+            raise ValueError(
+                f"PerceptionParameters: retina {self.retina} must be a multiple of "
+                f"periphery_factor {self.periphery_factor} and hold fovea_window "
+                f"{self.fovea_window}"
+            )
+        h = -self.resting_level
+        s, m, pr = self.ior_saliency_gain, self.ior_mismatch_gain, self.ior_attended_gain
+        if s + max(m, pr) >= h or s + m + pr <= h or 0.75 * self.ior_excitation >= h:
+            raise ValueError(
+                "PerceptionParameters: IOR seed inputs must only act together (an AND) and its "
+                "excitation must not let a region grow over the table (0.75 x excitation < 5)"
+            )
+
+
+@dataclass(frozen=True)
+class SearchParameters:
+    """The search runner (``intentio agent search``): loop timing and the labelled stand-ins
+    for what the conceptual structure would feed (cue production, search task, object index)."""
+
+    dt: float = 5.0  # ms; tau >= 20 ms keeps dt / tau <= 0.25
+    control_period: float = 20.0  # ms; the world's control period
+    fixation_height: float = 0.03  # m above the table: where a saccade aims (object middles)
+    standin_production: float = 1.0  # output of a production node that is on
+    standin_index: int = 0  # the object index the search writes to in index memory
+    max_objects: int = 4  # index memory slices
+    end_threshold: float = 0.5  # a CoS / failure node output above this ends the run
+    task_gap: float = 400.0  # ms without the search task between two searches (next_search)
