@@ -106,6 +106,8 @@ def test_mismatch_inhibits_the_attended_object_only():
     show_object(arch, perception, "yellow", "cube", at=(0.1, 0.05))
     other = blob(GRID.shape, GRID.to_samples(-0.1, -0.1), 3)
     s = perception.sensors
+    arch.run(duration=200.0)  # the cube (cued shape) is selected first ...
+    # ... then a second, merely salient object appears elsewhere
     arch[s["table.saliency"]].value = arch[s["table.saliency"]].value + other
     # the FVF's table footprint: what the host's remap gives while the object is attended
     for _ in range(40):
