@@ -245,8 +245,9 @@ def test_a_peak_moves_the_end_effector_there_and_no_peak_moves_nothing(fast_back
         speed = _cycle(arch, motor, body, speed)
         distances.append(float(np.linalg.norm(body.ee[:2] - (0.12, 0.1))))
     assert distances[-1] < 0.005  # settled within tolerance in < 3 s
-    # monotonic (to 0.5 mm: the centroid of a decaying peak wobbles by < 0.1 mm)
-    assert all(b <= a + 5e-4 for a, b in zip(distances, distances[1:]))
+    # monotonic up to the read-out's wobble near the target (the centroid of a noisy peak moves
+    # by up to ~1.3 mm between ticks; the approach covers ~15 cm)
+    assert all(b <= a + 2e-3 for a, b in zip(distances, distances[1:]))
     assert motor_command(arch, motor).ee_target is None  # reached: Reach's intention is off
     held = body.ee.copy()
     arch["test.recall"].value = 0.0 * recall  # no peak at all: no command, no drift
