@@ -6,7 +6,7 @@ behaving as the paper describes); changes and additions are noted next to the va
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from intentio.plans.io import DEFAULT_MAX_ACTIONS, DEFAULT_MAX_OBJECTS
 
@@ -703,6 +703,7 @@ class SearchParameters:
     max_objects: int = 4  # index memory slices
     end_threshold: float = 0.5  # a CoS / failure node output above this ends the run
 
+
 # -- transport runner (after relations: it composes motor, index memory and relations) -------
 @dataclass(frozen=True)
 class TransportParameters:
@@ -742,3 +743,49 @@ class TransportParameters:
     motor: MotorParameters = MotorParameters()
     index_memory: IndexMemoryParameters = IndexMemoryParameters()
     relations: RelationParameters = RelationParameters()
+
+
+# -- closed loop: height memory and the agent (agent/height_memory.py, agent/agent.py) --------
+@dataclass(frozen=True)
+class HeightMemoryParameters:
+    """Per object index, the perceived height of the object (MODEL.md 8: grasp and place
+    heights from perception): (N_O, arm height samples), one self-sustained peak per written
+    index. A write is the AND of the searched index, the attended height and the search CoS;
+    the motor's height fields read the target's and the reference's rows."""
+
+    tau: float = 40.0  # ms
+    resting_level: float = -5.0
+    noise: float = 0.02
+    beta: float = 100.0
+    excitation: float = 6.5  # along height only: a written peak holds (-5 + 6.5 > 0)
+    excitation_sigma: float = 1.5  # samples (5 mm each)
+    inhibition: float = 2.0  # within a row: one height per object
+    inhibition_sigma: float = 4.0  # the kernel (~25 samples) must fit the 30-sample axis
+    write_gain: float = 2.0  # index + height + gate: -5 + 6 = +1 only with all three
+    height_sigma: float = 1.5  # samples: perception's height code resampled to the arm's
+    readout_tau: float = 20.0
+    readout_memory_gain: float = 3.0  # -5 + 3 + 3 = +1 only where a read index has a peak
+    readout_index_gain: float = 3.0
+
+
+@dataclass(frozen=True)
+class AgentParameters:
+    """The whole agent: the sub-networks' parameter sets, the Euler step, the control period
+    and the seed. One seed drives every noise source of the run (and nothing else)."""
+
+    dt: float = 5.0  # ms; tau >= 20 ms everywhere
+    control_period: float = 20.0  # ms: sense, think, act (the world's control period)
+    seed: int = 0
+    concepts: ConceptParameters = field(default_factory=ConceptParameters)
+    perception: PerceptionParameters = field(default_factory=PerceptionParameters)
+    scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
+    index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
+    heights: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
+    relations: RelationParameters = field(default_factory=RelationParameters)
+    motor: MotorParameters = field(default_factory=MotorParameters)
+    # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action
+    roles_tau: float = 20.0
+    roles_match_gain: float = 2.0
+    roles_action_gain: float = 1.5
+    fixation_height: float = 0.03  # m: where a saccade aims (object middles)
+    recall_gain: float = 1.0  # scene-memory recall into perception (its own gain applies)

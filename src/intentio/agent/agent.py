@@ -1,0 +1,292 @@
+"""The whole agent: one neural architecture performing a plan in the world (MODEL.md 3.5, 8).
+
+:func:`build_agent` calls the sub-network builders and then wires them, grouped by the arrows
+of the paper's figure; nothing else connects across sub-networks. :class:`Agent` runs the
+loop per control period: observation -> sensor encodings -> ``arch.run`` -> gated read-outs ->
+``World.command`` -> ``World.step``.
+
+What the stand-ins of the single-sub-network runners did, and the wire that replaces each:
+
+* **search cue**: the conceptual structure's ``object`` production (colour and shape concepts
+  of the searched object) is perception's cue; perception's search task is the same production
+  summed over the *perceptual* concepts only, so perception searches only while the searched
+  object has colours or shapes.
+* **relational objects** ("left_of:O2") are found by the relation network: the production's
+  relation concepts select the template and, summed, boost the location field; the anchor is
+  recalled from index memory through the ``relation`` reader (``relative_to``); the relation
+  CoS is the object's match. ``on_top_of`` references are the reference object itself in plans,
+  searched by perception like any object.
+* **index-memory write** = ``searched`` x (perception's attended location + the relational
+  location) x (search CoS + relation CoS).
+* **heights**: a height memory per object index (:mod:`.height_memory`) is written with the
+  attended height on the match; the target's row drives the motor's carried height, the
+  reference's row its place-surface height (a relational place has none: the table).
+* **Transport's task** waits for both roles (``roles`` node array, one node per action concept:
+  the produced action AND two found roles, as the paper's "target searched, then reference,
+  then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
+* **occupied places** for the relation network: scene memory's memory summed over hue.
+* **grasp yaw**: the gripper keeps its default yaw (no orientation is perceived yet).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from intentio.dft import (
+    AbsSigmoid,
+    Architecture,
+    ExternalInput,
+    NeuralField,
+    Projection,
+    StaticGain,
+    WeightMatrix,
+)
+from intentio.plans import Plan, action_concepts, object_concepts, vocabulary
+
+from .concepts import PREFIX, ConceptualStructure, build_conceptual_structure
+from .height_memory import HeightMemory, build_height_memory, recall_over_objects
+from .index_memory import IndexMemory, build_index_memory, recall_over_indices
+from .motor import Motor, build_motor
+from .parameters import AgentParameters
+from .perception import Perception, build_perception, concept_to_hue
+from .ports import InputPort, OutputPort, wire
+from .relations import Relations, build_relations, relation_selection
+from .scene_memory import SceneMemory, build_scene_memory, recall_on_table_grid
+from .table_grid import TableGrid
+
+MOTOR_SENSORS = (
+    "end_effector",
+    "end_effector_rows",
+    "end_effector_cols",
+    "motion",
+    "aperture",
+    "holding",
+)
+
+
+@dataclass(frozen=True)
+class AgentNetwork:
+    """The sub-network handles of one agent architecture."""
+
+    arch: Architecture
+    grid: TableGrid
+    params: AgentParameters
+    concepts: ConceptualStructure
+    perception: Perception
+    scene_memory: SceneMemory
+    index_memory: IndexMemory
+    heights: HeightMemory
+    relations: Relations
+    motor: Motor
+    roles: str  # element: the action concept whose roles are both found
+    vacancy: str  # sensor element: scene memory's bare-table evidence
+    motor_sensors: dict[str, str]
+
+
+def _concept_mask(names) -> np.ndarray:
+    concepts = object_concepts()
+    return np.array([[1.0 if c in names else 0.0 for c in concepts]])
+
+
+def build_agent(
+    arch: Architecture, params: AgentParameters, plan: Plan | None, grid: TableGrid
+) -> AgentNetwork:
+    """Build every sub-network, wire them (the figure's arrows), load ``plan`` if given."""
+    p = params
+    n_o = p.concepts.max_objects
+    concepts = build_conceptual_structure(arch, p.concepts)
+    perception = build_perception(arch, grid, p.perception)
+    scene = build_scene_memory(arch, p.scene_memory, grid, n_hue=p.perception.hue_samples)
+    memory = build_index_memory(arch, grid, n_o, p.index_memory, readers=("reach", "relation"))
+    heights = build_height_memory(arch, n_o, p.perception, p.motor.arm, p.heights)
+    relations = build_relations(arch, grid, p.relations)
+    motor = build_motor(arch, grid, n_o, p.motor)
+    roles = _add_roles(arch, p, n_o)
+    vacancy = arch.add(ExternalInput("sensor.vacancy", grid.shape)).name
+    sensors = {}
+    for name in MOTOR_SENSORS:
+        sensors[name] = arch.add(ExternalInput(f"sensor.{name}", motor.inputs[name].shape)).name
+
+    c, ci = concepts.outputs, concepts.inputs
+    pe, pi = perception.outputs, perception.inputs
+    perceptual = _concept_mask((*vocabulary.COLOURS, *vocabulary.SHAPES))
+    relational = _concept_mask(relations.relations)
+
+    # conceptual structure -> search: cue, task (perceptual objects only), relation template
+    wire(arch, c["object"], pi["cue_colour"])
+    wire(arch, c["object"], pi["cue_shape"])
+    wire(arch, c["object"], pi["task"], WeightMatrix(perceptual, ()))
+    wire(arch, c["object"], relations.inputs["relation"], relation_selection())
+    wire(arch, c["object"], relations.inputs["boost"], WeightMatrix(relational, ()))
+    wire(arch, c["relative_to"], memory.inputs["read.relation"])
+    wire(arch, memory.outputs["recall.relation"], relations.inputs["reference"],
+         recall_over_indices(n_o, grid))  # fmt: skip
+
+    # scene memory <-> perception: what was attended where; the cue's hue recalls places
+    wire(arch, pe["attended_location"], scene.inputs["attended_location"])
+    wire(arch, pe["attended_colour"], scene.inputs["attended_hue"])
+    wire(arch, pe["fixation"], scene.inputs["attending"])
+    wire(arch, OutputPort(vacancy), scene.inputs["empty"])
+    hue_cue = concept_to_hue(p.perception) / max(p.perception.cue_hue_amplitude, 1e-9)
+    wire(arch, c["object"], scene.inputs["cue_hue"], WeightMatrix(hue_cue))
+    wire(arch, scene.outputs["recall"], pi["recall"], recall_on_table_grid(scene),
+         StaticGain(p.recall_gain))  # fmt: skip
+    coarse = scene.memory_grid.shape
+    wire(arch, scene.outputs["memory"], relations.inputs["occupied"],
+         Projection((0, 1, None), coarse, "max"), recall_on_table_grid(scene))  # fmt: skip
+
+    # found: the search CoS or the relation CoS is the match of the searched object
+    for found in (pe["match"], relations.outputs["cos"]):
+        wire(arch, found, ci["match"])
+        wire(arch, found, memory.inputs["gate"])
+    wire(arch, c["searched"], memory.inputs["index"])
+    wire(arch, pe["attended_location"], memory.inputs["location"])
+    wire(arch, relations.outputs["location"], memory.inputs["location"])
+    wire(arch, c["searched"], heights.inputs["index"])
+    wire(arch, pe["attended_height"], heights.inputs["height"])
+    wire(arch, pe["match"], heights.inputs["gate"])
+
+    # conceptual structure -> motor: the task once both roles are found, the role indices
+    wire(arch, OutputPort(roles), motor.inputs["task"])
+    wire(arch, c["target"], motor.inputs["target_index"])
+    wire(arch, c["reference"], motor.inputs["reference_index"])
+    wire(arch, motor.outputs["read.target"], memory.inputs["read.reach"])
+    wire(arch, motor.outputs["read.reference"], memory.inputs["read.reach"])
+    wire(arch, memory.outputs["recall.reach"], motor.inputs["recall"])
+    wire(arch, c["target"], heights.inputs["read.target"])
+    wire(arch, c["reference"], heights.inputs["read.reference"])
+    h = heights.samples
+    wire(arch, heights.outputs["recall.target"], motor.inputs["target_height"],
+         recall_over_objects(n_o, h))  # fmt: skip
+    wire(arch, heights.outputs["recall.reference"], motor.inputs["place_height"],
+         recall_over_objects(n_o, h))  # fmt: skip
+    for name, element in sensors.items():
+        wire(arch, OutputPort(element), motor.inputs[name])
+
+    # motor -> conceptual structure: Transport's CoS is the action's condition of satisfaction
+    wire(arch, motor.outputs["cos"], ci["motor_cos"])
+
+    if plan is not None:
+        concepts.load_plan(plan)
+    return AgentNetwork(
+        arch, grid, p, concepts, perception, scene, memory, heights, relations, motor,
+        roles, vacancy, sensors,
+    )  # fmt: skip
+
+
+def _add_roles(arch: Architecture, p: AgentParameters, n_o: int) -> str:
+    """One node per action concept: on while that concept is produced and two object roles
+    of the active action are found (-5 + 1.5 + 2 x 2 > 0; one role: -1.5)."""
+    name = "agent.roles"
+    ca = len(action_concepts())
+    c = p.concepts
+    arch.add(
+        NeuralField(
+            name,
+            sizes=(ca,),
+            tau=p.roles_tau,
+            resting_level=c.resting_level,
+            sigmoid=AbsSigmoid(beta=c.beta),
+            input_noise_gain=c.noise,
+        )
+    )
+    arch.connect(PREFIX + "production.action", name, StaticGain(p.roles_action_gain))
+    found = InputPort(name, couplings=(StaticGain(p.roles_match_gain),), shape=(ca,))
+    arch.connect(
+        PREFIX + "MATCH",
+        found.element,
+        Projection((None, 0), (n_o,), "max"),
+        Projection((None,), (), "sum"),
+        Projection((), (ca,)),
+        *found.couplings,
+    )
+    return name
+
+
+class Agent:
+    """The agent in a world: builds the architecture for ``plan`` and runs the loop.
+
+    :meth:`step` is one control period: sense (retinal features, vacancy, body) -> field
+    inputs -> ``arch.run`` -> the saccade target, arm target and aperture read-outs ->
+    ``World.command`` -> ``World.step``. ``timing`` accumulates wall time per part."""
+
+    def __init__(
+        self,
+        world,
+        plan: Plan,
+        params: AgentParameters | None = None,
+        seed: int | None = None,
+        backend: str | None = None,
+    ) -> None:
+        from dataclasses import replace
+
+        from intentio.dft.numba_stepper import numba_available
+
+        from .io import encode_observation
+        from .perception import PerceptionInterface
+
+        p = params or AgentParameters()
+        if seed is not None:
+            p = replace(p, seed=seed)
+        # as many indices as the plan needs: index memory is N_O x table plane per reader
+        sizes = {"max_actions": len(plan.actions), "max_objects": max(2, len(plan.objects))}
+        p = replace(p, concepts=replace(p.concepts, **sizes))
+        self.params, self.world, self.plan = p, world, plan
+        backend = backend or ("numba" if numba_available() else "numpy")
+        self.arch = Architecture(dt=p.dt, seed=p.seed, backend=backend)
+        self.grid = TableGrid.over_table(world.scene.table.size, 0.01)
+        self.network = build_agent(self.arch, p, plan, self.grid)
+        self.interface = PerceptionInterface(
+            self.arch, self.network.perception, fixation_height=p.fixation_height
+        )
+        retina, n_hue = tuple(p.perception.retina), p.perception.hue_samples
+        self._encode = lambda obs: encode_observation(obs, grid=retina, n_hue=n_hue)
+        self._previous_body = None
+        self.observation = None
+        self.timing = {"engine": 0.0, "render": 0.0, "encode": 0.0, "physics": 0.0}
+
+    def sense(self) -> None:
+        """Observation -> every sensor input of the architecture."""
+        import time
+
+        from .io.vacancy import vacancy_evidence
+        from .motor.interface import encode_body
+
+        t0 = time.perf_counter()
+        obs = self.world.observe()
+        t1 = time.perf_counter()
+        features = self._encode(obs)
+        self.interface.sense(features, obs)
+        self.arch[self.network.vacancy].value = vacancy_evidence(
+            features.table_xy, features.saliency, self.grid
+        )
+        net, p = self.network, self.params
+        values = encode_body(
+            self.grid, p.motor, obs.ee_position, obs.gripper_opening, obs.holding,
+            self._previous_body, p.control_period,
+        )  # fmt: skip
+        self._previous_body = (np.asarray(obs.ee_position, float), obs.gripper_opening)
+        for name, element in net.motor_sensors.items():
+            self.arch[element].value = values[name]
+        self.observation, self.features = obs, features
+        self.timing["render"] += t1 - t0
+        self.timing["encode"] += time.perf_counter() - t1
+
+    def step(self) -> None:
+        """One control period of the closed loop."""
+        import time
+
+        from .motor.interface import motor_command
+
+        self.sense()
+        t0 = time.perf_counter()
+        self.arch.run(duration=self.params.control_period)
+        t1 = time.perf_counter()
+        camera = self.interface.saccade_command()
+        command = motor_command(self.arch, self.network.motor)
+        self.world.command(ee_target=command.ee_target, gripper=command.gripper, camera=camera)
+        self.world.step(self.params.control_period)
+        self.timing["engine"] += t1 - t0
+        self.timing["physics"] += time.perf_counter() - t1

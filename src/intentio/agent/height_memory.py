@@ -1,0 +1,126 @@
+"""Height memory: the perceived height of each object index (MODEL.md 8, grasp and place
+heights from perception, not from the scene file).
+
+``field`` (N_O, height samples of the arm) holds one self-sustained peak per written index at
+the object's perceived height. A write is the AND of the searched index (``index``), the
+attended height (``height``: perception's attended-height output, resampled onto the arm's
+height axis by the coupling of the port) and the search CoS (``gate``). Readers ``target`` and
+``reference`` (N_O: the conceptual structure's role indices) each have a read-out field; contract
+it with :func:`recall_over_objects` to drive the motor's ``target_height`` / ``place_height``.
+A relational location ("left of the plate") is never written here: its height reads as the
+table surface (no peak).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from intentio.dft import (
+    AbsSigmoid,
+    Architecture,
+    GaussKernel,
+    NeuralField,
+    Projection,
+    StaticGain,
+    WeightMatrix,
+)
+
+from .parameters import ArmParameters, HeightMemoryParameters, PerceptionParameters
+from .ports import InputPort, OutputPort
+
+READERS = ("target", "reference")
+
+
+@dataclass(frozen=True)
+class HeightMemory:
+    """Handle of the height memory (ports: see the module docstring)."""
+
+    prefix: str
+    max_objects: int
+    samples: int
+    inputs: dict[str, InputPort]
+    outputs: dict[str, OutputPort]
+
+
+def height_resampling(
+    perception: PerceptionParameters, arm: ArmParameters, sigma: float
+) -> np.ndarray:
+    """(arm samples, perception samples): each perception height sample as a Gaussian (sigma
+    in arm samples) at the same height in metres on the arm's height axis."""
+    src = (np.arange(perception.height_samples) + 0.5) * (
+        perception.height_range / perception.height_samples
+    )
+    dst_step = arm.height_range / arm.height_samples
+    dst = (np.arange(arm.height_samples) + 0.5) * dst_step
+    d = (dst[:, None] - src[None, :]) / dst_step
+    return np.exp(-0.5 * (d / sigma) ** 2)
+
+
+def recall_over_objects(max_objects: int, samples: int) -> Projection:
+    """The coupling that turns a read-out (N_O, samples) into one height code (samples)."""
+    return Projection((None, 0), (samples,), "max")
+
+
+def build_height_memory(
+    arch: Architecture,
+    max_objects: int,
+    perception: PerceptionParameters,
+    arm: ArmParameters,
+    params: HeightMemoryParameters | None = None,
+    prefix: str = "heights.",
+) -> HeightMemory:
+    """Add the height memory under ``prefix``; return its ports."""
+    p = params or HeightMemoryParameters()
+    n = arm.height_samples
+    shape = (max_objects, n)
+    sigmoid = AbsSigmoid(beta=p.beta)
+    arch.add(
+        NeuralField(
+            prefix + "field",
+            sizes=shape,
+            tau=p.tau,
+            resting_level=p.resting_level,
+            sigmoid=sigmoid,
+            lateral_kernels=[
+                GaussKernel(p.excitation, sigmas=(0.0, p.excitation_sigma)),
+                GaussKernel(-p.inhibition, sigmas=(0.0, p.inhibition_sigma)),
+            ],
+            input_noise_gain=p.noise,
+        )
+    )
+    write = StaticGain(p.write_gain)
+    resample = WeightMatrix(height_resampling(perception, arm, p.height_sigma))
+    inputs = {
+        "index": InputPort(
+            prefix + "field", couplings=(Projection((0,), shape), write), shape=(max_objects,)
+        ),
+        "height": InputPort(
+            prefix + "field",
+            couplings=(resample, Projection((1,), shape), write),
+            shape=(perception.height_samples,),
+        ),
+        "gate": InputPort(prefix + "field", couplings=(Projection((), shape), write), shape=()),
+    }
+    outputs = {"memory": OutputPort(prefix + "field", shape=shape)}
+    for reader in READERS:
+        recall = f"{prefix}recall.{reader}"
+        arch.add(
+            NeuralField(
+                recall,
+                sizes=shape,
+                tau=p.readout_tau,
+                resting_level=p.resting_level,
+                sigmoid=sigmoid,
+                input_noise_gain=p.noise,
+            )
+        )
+        arch.connect(prefix + "field", recall, StaticGain(p.readout_memory_gain))
+        inputs[f"read.{reader}"] = InputPort(
+            recall,
+            couplings=(Projection((0,), shape), StaticGain(p.readout_index_gain)),
+            shape=(max_objects,),
+        )
+        outputs[f"recall.{reader}"] = OutputPort(recall, shape=shape)
+    return HeightMemory(prefix, max_objects, n, inputs, outputs)
