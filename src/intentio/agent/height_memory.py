@@ -19,8 +19,8 @@ import numpy as np
 
 from intentio.dft import (
     AbsSigmoid,
+    BoxKernel,
     Architecture,
-    GaussKernel,
     NeuralField,
     Projection,
     StaticGain,
@@ -83,10 +83,7 @@ def build_height_memory(
             tau=p.tau,
             resting_level=p.resting_level,
             sigmoid=sigmoid,
-            lateral_kernels=[
-                GaussKernel(p.excitation, sigmas=(0.0, p.excitation_sigma)),
-                GaussKernel(-p.inhibition, sigmas=(0.0, p.inhibition_sigma)),
-            ],
+            lateral_kernels=[BoxKernel(p.excitation, widths=(1, 1))],
             input_noise_gain=p.noise,
         )
     )

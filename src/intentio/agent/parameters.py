@@ -757,10 +757,10 @@ class HeightMemoryParameters:
     resting_level: float = -5.0
     noise: float = 0.02
     beta: float = 100.0
-    excitation: float = 6.5  # along height only: a written peak holds (-5 + 6.5 > 0)
-    excitation_sigma: float = 1.5  # samples (5 mm each)
-    inhibition: float = 2.0  # within a row: one height per object
-    inhibition_sigma: float = 4.0  # the kernel (~25 samples) must fit the 30-sample axis
+    # each (index, height) sample holds itself once written (-5 + 6 > 0), as the concept
+    # nodes do: no lateral spread, so a written peak keeps its width (a Gaussian kernel
+    # widened it over the axis within 0.2 s)
+    excitation: float = 6.0
     write_gain: float = 2.0  # index + height + gate: -5 + 6 = +1 only with all three
     height_sigma: float = 1.5  # samples: perception's height code resampled to the arm's
     readout_tau: float = 20.0
