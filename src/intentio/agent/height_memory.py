@@ -19,8 +19,8 @@ import numpy as np
 
 from intentio.dft import (
     AbsSigmoid,
-    BoxKernel,
     Architecture,
+    BoxKernel,
     NeuralField,
     Projection,
     StaticGain,

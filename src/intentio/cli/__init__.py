@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import agent_search, agent_transport, dft, plan, world  # noqa: F401  (register their commands)
+from . import agent_search, agent_transport, dft, plan, run, world  # noqa: F401  (register their commands)
 from .apps import app
 
 __all__ = ["app"]

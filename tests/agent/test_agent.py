@@ -1,0 +1,79 @@
+"""The closed loop: the whole agent wired (fast) and the Figure-1 plan performed (slow)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from intentio.agent.agent import build_agent
+from intentio.agent.parameters import AgentParameters
+from intentio.agent.table_grid import TableGrid
+from intentio.dft import Architecture
+from intentio.plans import load_plan
+
+ROOT = Path(__file__).resolve().parents[2]
+PLAN = ROOT / "examples/fig1/plan.yaml"
+SCENE = ROOT / "examples/fig1/scene.yaml"
+
+
+def _network(plan):
+    arch = Architecture(dt=5.0, seed=0, backend="numpy")
+    grid = TableGrid.over_table((0.6, 0.5), 0.01)
+    return build_agent(arch, AgentParameters(), plan, grid)
+
+
+def _supra(net) -> list[str]:
+    """Decision nodes that are on: concepts, the Transport task, search, motor intentions."""
+    arch = net.arch
+    names = [f"concepts.{n}" for n in ("AC", "AT", "AR", "OC", "DONE", "complete")]
+    names += [net.roles, net.perception.element("search"), net.relations.outputs["cos"].element]
+    names += [b.intention for b in net.motor.behaviours.values()]
+    return [n for n in names if float(np.max(arch[n].output)) > 0.5]
+
+
+def test_agent_builds_for_figure_1_and_rests_before_the_start_pulse():
+    net = _network(load_plan(PLAN))
+    net.arch.run(duration=60.0)  # the start pulse comes at 100 ms
+    assert _supra(net) == []
+    net.arch.run(duration=1000.0)  # started: an action and an object are selected
+    on = _supra(net)
+    assert "concepts.AC" in on and "concepts.OC" in on
+    assert net.perception.element("search") in on  # a colour/shape object is searched
+    assert not any(n.startswith("motor.") for n in on)  # no Transport before both roles
+
+
+def test_agent_without_a_plan_stays_at_rest():
+    net = _network(None)
+    net.arch.run(duration=1000.0)
+    assert _supra(net) == []
+
+
+def _fig1_events(seed: int, tmp_path: Path) -> tuple[object, list[dict]]:
+    from intentio.agent.events import read_events
+    from intentio.agent.run import run_plan, write_minimal_report
+
+    result = run_plan(PLAN, SCENE, seed=seed, max_time_s=200.0)
+    out = write_minimal_report(result, tmp_path / f"seed{seed}")
+    return result, read_events(out / "events.jsonl")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1])
+def test_figure_1_plan_succeeds(seed, tmp_path):
+    result, events = _fig1_events(seed, tmp_path)
+    assert result.success, (result.order, result.stall)
+    order = result.order
+    assert order.index("A2") == order.index("A1") + 1
+    assert order.index("A4") == order.index("A3") + 1
+    plan = load_plan(PLAN)
+    searched = [e for e in events if e["event"] == "object_searched"]
+    for action, spec in plan.actions.items():
+        start = result.actions[action].start_ms
+        during = [e["name"] for e in searched if e["time_ms"] >= start - 1]
+        assert during.index(spec.target) < during.index(spec.reference)
+    assert events[-1]["time_ms"] <= result.sim_time_ms
+    selected = sum(e["event"] == "action_selected" for e in events)
+    deselected = sum(e["event"] == "action_deselected" for e in events)
+    assert selected == deselected == 4  # nothing active at the end
