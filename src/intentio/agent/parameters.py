@@ -566,6 +566,10 @@ class PerceptionParameters:
     ior_excitation_sigma: float = 1.5
     ior_saliency_gain: float = 1.5
     ior_memory_gain: float = 6.0
+    # the IOR trace decays only where the IOR is off: it holds through a search and is gone
+    # ~0.3 s after the search CoS holds the IOR down (the next search starts afresh)
+    ior_trace_decay: float = 150.0
+    found_ior_reset: float = 20.0
     ior_attended_gain: float = 3.0
     # a mismatch also inhibits the fixated point itself (the sensed gaze, x 6: -5 + 6 > 0), so
     # a fixation on something without an attended object is not repeated

@@ -68,7 +68,8 @@ def stage_of(agent: Agent) -> tuple[str | None, str, str]:
     structure = net.concepts
     active = structure.active_actions()
     action = active[0] if active else None
-    for b in reversed(SEQUENCE):
+    deepest_first = sorted(SEQUENCE, key=lambda b: -b.count("."))
+    for b in deepest_first:
         if float(_on(agent, net.motor.behaviours[b].intention)) > 0.5:
             stage = "grasp" if b.startswith("grab") else "place"
             return action, stage, b
@@ -85,7 +86,7 @@ def describe(agent: Agent) -> str:
     if action is None:
         return "no action"
     phrase = agent.plan.phrase(action).replace("[", "").replace("]", "")
-    parts = behaviour.split(".")
+    parts = behaviour.split(".") if stage in ("grasp", "place") else [behaviour]
     return " · ".join([f"{action} {phrase}".strip(), *(w.capitalize() for w in parts)])
 
 

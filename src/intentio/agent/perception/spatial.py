@@ -29,7 +29,7 @@ def add_priority(b: Parts) -> None:
         "ior", table, tau=p.ior_tau, kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)]
     )
     b.link("table.saliency", "ior", gain(p.ior_saliency_gain))
-    b.arch.add(Preshape(b.name("ior.trace"), table, p.trace_build, p.trace_decay))
+    b.arch.add(Preshape(b.name("ior.trace"), table, p.trace_build, p.ior_trace_decay))
     b.link("ior", "ior.trace")
     b.link("ior.trace", "ior", gain(p.ior_memory_gain))
     b.link("ior", "priority", Convolution([gauss(-p.ior_gain, p.ior_sigma, 2)]))
@@ -93,6 +93,9 @@ def add_outcome(b: Parts) -> None:
         ComponentMultiply(b.name("table.gaze")),
         gain(p.ior_gaze_gain),
     )
+    # a found object ends the search: its IOR is cleared (the trace decays while the IOR is
+    # held down), so the next search may inspect every object again (closed loop)
+    b.link("search_cos", "ior", expand(table), gain(-p.found_ior_reset))
     b.link("mismatch", "fvf", expand(b.fovea), gain(-p.release_inhibition))
     b.link("mismatch", "saccade.cos", gain(-p.release_inhibition))
     b.node("failure", tau=p.failure_tau, self_excitation=p.failure_self_excitation)
