@@ -77,3 +77,15 @@ def test_figure_1_plan_succeeds(seed, tmp_path):
     selected = sum(e["event"] == "action_selected" for e in events)
     deselected = sum(e["event"] == "action_deselected" for e in events)
     assert selected == deselected == 4  # nothing active at the end
+
+
+@pytest.mark.slow
+def test_absent_object_ends_with_a_search_diagnosis():
+    from intentio.agent.run import run_plan
+
+    result = run_plan(ROOT / "examples/fig1/absent.yaml", SCENE, seed=0, max_time_s=90.0)
+    assert not result.success and result.order == []
+    assert result.stall is not None, "the run must stop with a diagnosis, not time out"
+    assert result.stall.stage == "search" and result.stall.action == "A1"
+    assert "search found nothing" in result.stall.message
+    assert result.sim_time_ms < 90000.0

@@ -120,9 +120,12 @@ def run_plan(
     params: AgentParameters | None = None,
     stall_ms: float = 30000.0,
     settle_ms: float = 500.0,
+    failure_ms: float = 5000.0,
     camera_size: tuple[int, int] = CAMERA_SIZE,
 ) -> RunResult:
-    """Perform ``plan_path`` on ``scene_path``; see the module docstring."""
+    """Perform ``plan_path`` on ``scene_path``; see the module docstring. A search whose
+    failure node (nothing left that could match) stays on for ``failure_ms`` ends the run as a
+    stall too."""
     plan, scene = load_plan(Path(plan_path)), load_scene(Path(scene_path))
     world = World(scene, seed=seed, width=camera_size[0], height=camera_size[1])
     agent = Agent(world, plan, params, seed=seed)
@@ -139,7 +142,8 @@ def run_plan(
     order: list[str] = []
     start = time.perf_counter()
     last_progress = 0.0
-    complete_since = None
+    complete_since = failed_since = None
+    failure = net.perception.outputs["failure"].element
     stall = None
     interrupted = False
     try:
@@ -174,6 +178,14 @@ def run_plan(
                     break
             else:
                 complete_since = None
+            if float(agent.arch[failure].output) > 0.5:
+                failed_since = now if failed_since is None else failed_since
+            else:
+                failed_since = None
+            if failed_since is not None and now - failed_since >= failure_ms:
+                stall = _stall(agent, now, now - failed_since)
+                log.add(now, "stall", action=stall.action, stage=stall.stage)
+                break
             if now - last_progress > stall_ms:
                 stall = _stall(agent, now, stall_ms)
                 log.add(now, "stall", action=stall.action, stage=stall.stage)
