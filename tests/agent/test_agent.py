@@ -89,3 +89,13 @@ def test_absent_object_ends_with_a_search_diagnosis():
     assert result.stall.stage == "search" and result.stall.action == "A1"
     assert "search found nothing" in result.stall.message
     assert result.sim_time_ms < 90000.0
+
+
+@pytest.mark.slow
+def test_three_independent_actions_on_another_scene():
+    from intentio.agent.run import run_plan
+
+    plan = ROOT / "examples/three/plan.yaml"
+    result = run_plan(plan, ROOT / "examples/three/scene.yaml", seed=0, max_time_s=200.0)
+    assert result.success, (result.order, result.stall)
+    assert sorted(result.order) == ["A1", "A2", "A3"]

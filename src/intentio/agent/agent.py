@@ -26,6 +26,9 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
 * **occupied places** for the relation network: scene memory's memory summed over hue.
 * **grasp yaw**: the gripper keeps its default yaw (no orientation is perceived yet).
+* **rest**: while no Transport intention is on and the arm target holds no peak, the read-out
+  sends the arm to where it started (out of the camera's view): a body's rest posture, gated
+  by the Transport node, not a decision (a parked arm hid the objects of the next search).
 """
 
 from __future__ import annotations
@@ -244,6 +247,7 @@ class Agent:
         retina, n_hue = tuple(p.perception.retina), p.perception.hue_samples
         self._encode = lambda obs: encode_observation(obs, grid=retina, n_hue=n_hue)
         self._previous_body = None
+        self.rest = tuple(float(v) for v in world.observe(images=False).ee_position)
         self.observation = None
         self.timing = {"engine": 0.0, "render": 0.0, "encode": 0.0, "physics": 0.0}
 
@@ -286,7 +290,11 @@ class Agent:
         t1 = time.perf_counter()
         camera = self.interface.saccade_command()
         command = motor_command(self.arch, self.network.motor)
-        self.world.command(ee_target=command.ee_target, gripper=command.gripper, camera=camera)
+        ee_target = command.ee_target
+        transport = self.network.motor.behaviours["transport"].intention
+        if ee_target is None and float(self.arch[transport].output) < 0.5:
+            ee_target = self.rest  # no behaviour holds the arm: it returns to rest, out of view
+        self.world.command(ee_target=ee_target, gripper=command.gripper, camera=camera)
         self.world.step(self.params.control_period)
         self.timing["engine"] += t1 - t0
         self.timing["physics"] += time.perf_counter() - t1

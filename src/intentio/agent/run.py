@@ -165,8 +165,20 @@ def run_plan(
                     elif event.kind == "intention" and name.endswith("reach"):
                         snapshots.append(_snapshot(agent, f"{describe(agent)}"))
                     elif event.kind == "saccade" and agent.observation is not None:
-                        event.detail.update(pan=round(agent.observation.pan, 4),
-                                            tilt=round(agent.observation.tilt, 4))  # fmt: skip
+                        target = agent.interface.saccade_target()
+                        event.detail.update(
+                            pan=round(agent.observation.pan, 4),
+                            tilt=round(agent.observation.tilt, 4),
+                            target=None if target is None else [round(v, 3) for v in target],
+                        )
+                    if event.kind in ("match", "mismatch"):
+                        io = agent.interface
+                        hue, height = io.attended_hue(), io.attended_height()
+                        event.detail.update(
+                            hue=None if hue is None else round(hue),
+                            shape=io.attended_shape(),
+                            height=None if height is None else round(height, 3),
+                        )
             if video and int(now) % 100 == 0:
                 frames.append(agent.observation.rgb.copy())
             if progress is not None:
