@@ -792,4 +792,7 @@ class AgentParameters:
     roles_match_gain: float = 2.0
     roles_action_gain: float = 1.5
     fixation_height: float = 0.03  # m: where a saccade aims (object middles)
-    recall_gain: float = 1.0  # scene-memory recall into perception (its own gain applies)
+    # scene-memory recall into perception, times its port gain (8): 3 in all, as the IOR
+    # arithmetic assumes (IOR 12 beats saliency 6 + guidance 3 + recall 3); at 8 a remembered
+    # cued hue out-voted the IOR and the saccade returned to it for ever
+    recall_gain: float = 0.375
