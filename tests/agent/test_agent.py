@@ -99,3 +99,18 @@ def test_three_independent_actions_on_another_scene():
     result = run_plan(plan, ROOT / "examples/three/scene.yaml", seed=0, max_time_s=200.0)
     assert result.success, (result.order, result.stall)
     assert sorted(result.order) == ["A1", "A2", "A3"]
+
+
+def test_run_command_refuses_a_missing_plan_and_a_used_directory(tmp_path):
+    from typer.testing import CliRunner
+
+    from intentio.cli import app
+
+    runner = CliRunner()
+    missing = runner.invoke(app, ["run", str(tmp_path / "nope.yaml")])
+    assert missing.exit_code == 1 and "does not exist" in missing.output
+    used = tmp_path / "used"
+    used.mkdir()
+    (used / "report.json").write_text("{}")
+    refused = runner.invoke(app, ["run", str(PLAN), "--scene", str(SCENE), "--out", str(used)])
+    assert refused.exit_code == 1 and "--force" in refused.output
