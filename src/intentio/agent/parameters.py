@@ -781,7 +781,11 @@ class AgentParameters:
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
-    perception: PerceptionParameters = field(default_factory=PerceptionParameters)
+    # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): 20 instead of 12 (at 12 a
+    # remembered cued hue out-voted the IOR and the saccades returned to it for ever)
+    perception: PerceptionParameters = field(
+        default_factory=lambda: PerceptionParameters(ior_gain=20.0)
+    )
     scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
     index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
     heights: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
@@ -792,7 +796,7 @@ class AgentParameters:
     roles_match_gain: float = 2.0
     roles_action_gain: float = 1.5
     fixation_height: float = 0.03  # m: where a saccade aims (object middles)
-    # scene-memory recall into perception, times its port gain (8): 3 in all, as the IOR
-    # arithmetic assumes (IOR 12 beats saliency 6 + guidance 3 + recall 3); at 8 a remembered
-    # cued hue out-voted the IOR and the saccade returned to it for ever
-    recall_gain: float = 0.375
+    # scene-memory recall into perception, times its port gain (8): a remembered cued object
+    # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
+    # were never looked at again and the search failed) ...
+    recall_gain: float = 1.0
