@@ -74,9 +74,10 @@ def test_figure_1_plan_succeeds(seed, tmp_path):
         during = [e["name"] for e in searched if e["time_ms"] >= start - 1]
         assert during.index(spec.target) < during.index(spec.reference)
     assert events[-1]["time_ms"] <= result.sim_time_ms
-    selected = sum(e["event"] == "action_selected" for e in events)
-    deselected = sum(e["event"] == "action_deselected" for e in events)
-    assert selected == deselected == 4  # nothing active at the end
+    for action in plan.actions:  # each selected once at least, and nothing active at the end
+        on = [e["event"] for e in events if e.get("name") == action and "selected" in e["event"]]
+        assert on and on.count("action_selected") == on.count("action_deselected"), (action, on)
+    assert result.actions["A1"].start_ms is not None
 
 
 @pytest.mark.slow

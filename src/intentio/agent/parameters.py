@@ -782,9 +782,12 @@ class AgentParameters:
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): 20 instead of 12 (at 12 a
-    # remembered cued hue out-voted the IOR and the saccades returned to it for ever)
+    # remembered cued hue out-voted the IOR and the saccades returned to it for ever). The
+    # sensed gaze at 4.3 (alone -0.7 < 0): the target peak over a thin object (the banana)
+    # blurs to only ~1.2 in the CoS field, which with 3.5 stayed at -0.35 and the camera
+    # waited on the banana for ever
     perception: PerceptionParameters = field(
-        default_factory=lambda: PerceptionParameters(ior_gain=20.0)
+        default_factory=lambda: PerceptionParameters(ior_gain=20.0, gaze_amplitude=4.3)
     )
     scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
     index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
