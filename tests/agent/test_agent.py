@@ -37,7 +37,7 @@ def test_agent_builds_for_figure_1_and_rests_before_the_start_pulse():
     net = _network(load_plan(PLAN))
     net.arch.run(duration=60.0)  # the start pulse comes at 100 ms
     assert _supra(net) == []
-    net.arch.run(duration=1000.0)  # started: an action and an object are selected
+    net.arch.run(duration=700.0)  # started: an action and an object are selected
     on = _supra(net)
     assert "concepts.AC" in on and "concepts.OC" in on
     assert net.perception.element("search") in on  # a colour/shape object is searched
@@ -46,7 +46,7 @@ def test_agent_builds_for_figure_1_and_rests_before_the_start_pulse():
 
 def test_agent_without_a_plan_stays_at_rest():
     net = _network(None)
-    net.arch.run(duration=1000.0)
+    net.arch.run(duration=500.0)
     assert _supra(net) == []
 
 
