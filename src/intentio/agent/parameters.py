@@ -547,11 +547,16 @@ class PerceptionParameters:
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
     trace_build: float = 40.0
     trace_decay: float = 1e7
+    # the IOR belongs to one search: its trace holds the IOR field only through the search
+    # intention (a product), so when the task drops the field goes off and the trace decays
+    ior_trace_decay: float = 200.0  # after a 400 ms task gap the trace is down to e^-2
     guidance_gain: float = 3.0  # a cued object gains up to +3 and wins the competition
     # scene memory recalls remembered objects that match the cue: alone (out of view) it forms
     # a peak (-5 + 8 > 0) that beats a plain seen object (6), as seen + guidance (9) would
     recall_gain: float = 8.0
-    ior_gain: float = 12.0  # IOR beats saliency + guidance + recall (6 + 3 + 3)
+    # IOR beats seen + guidance + recall (6 + 3 + 8) of one object, also where its blur covers
+    # a small object only partly (~0.8 x 24)
+    ior_gain: float = 24.0
     ior_sigma: float = 2.0  # samples; the inhibition reaches ~2 cm past the inspected object
     # -- inhibition of return on the table plane. The field fills the inspected object and
     # only it: local excitation 6 (an edge gets 3, a concave corner 4.5) never lets a region
@@ -566,9 +571,8 @@ class PerceptionParameters:
     ior_excitation_sigma: float = 1.5
     ior_saliency_gain: float = 1.5
     ior_memory_gain: float = 6.0
-    # the IOR trace decays only where the IOR is off: it holds through a search and is gone
-    # ~0.3 s after the search CoS holds the IOR down (the next search starts afresh)
-    ior_trace_decay: float = 150.0
+    # closed loop: the search CoS holds the IOR down, so its trace decays (ior_trace_decay) and
+    # the next search starts afresh even without a task gap (target, then reference)
     found_ior_reset: float = 20.0
     ior_attended_gain: float = 3.0
     # a mismatch also inhibits the fixated point itself (the sensed gaze, x 6: -5 + 6 > 0), so
@@ -659,7 +663,8 @@ class PerceptionParameters:
     failure_tau: float = 200.0  # the failure node crosses 0 ~360 ms after the last candidate
     failure_task_gain: float = 6.0
     failure_candidate_inhibition: float = 8.0  # any priority peak holds it at -7
-    failure_self_excitation: float = 8.0  # once on, it stays while the task is on
+    # once on, it stays while the task is on (-5 + 6 + 4.5 > 0) and releases without it
+    failure_self_excitation: float = 4.5
 
     @property
     def periphery(self) -> tuple[int, int]:
@@ -706,6 +711,7 @@ class SearchParameters:
     standin_index: int = 0  # the object index the search writes to in index memory
     max_objects: int = 4  # index memory slices
     end_threshold: float = 0.5  # a CoS / failure node output above this ends the run
+    task_gap: float = 400.0  # ms without the search task between two searches (next_search)
 
 
 # -- transport runner (after relations: it composes motor, index memory and relations) -------
@@ -781,13 +787,13 @@ class AgentParameters:
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
-    # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): 20 instead of 12 (at 12 a
+    # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
     # remembered cued hue out-voted the IOR and the saccades returned to it for ever). The
     # sensed gaze at 4.3 (alone -0.7 < 0): the target peak over a thin object (the banana)
     # blurs to only ~1.2 in the CoS field, which with 3.5 stayed at -0.35 and the camera
     # waited on the banana for ever
     perception: PerceptionParameters = field(
-        default_factory=lambda: PerceptionParameters(ior_gain=20.0, gaze_amplitude=4.3)
+        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3)
     )
     scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
     index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)

@@ -31,7 +31,7 @@ def add_priority(b: Parts) -> None:
     b.link("table.saliency", "ior", gain(p.ior_saliency_gain))
     b.arch.add(Preshape(b.name("ior.trace"), table, p.trace_build, p.ior_trace_decay))
     b.link("ior", "ior.trace")
-    b.link("ior.trace", "ior", gain(p.ior_memory_gain))
+    b.link("ior.trace", "ior", ComponentMultiply(b.name("search")), gain(p.ior_memory_gain))
     b.link("ior", "priority", Convolution([gauss(-p.ior_gain, p.ior_sigma, 2)]))
     b.link("attended_location", "ior", gain(p.ior_attended_gain))
     b.field("ior.near", table, tau=p.near_tau)
