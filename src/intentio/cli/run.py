@@ -33,7 +33,8 @@ def run(
     Exit 0 when every action is satisfied in an allowed order and the plan is complete."""
     from rich.live import Live
 
-    from intentio.agent.run import run_plan, write_minimal_report
+    from intentio.agent.run import run_plan
+    from intentio.viz.report import write_run
 
     for label, path in (("plan", plan), ("scene", scene)):
         if not path.is_file():
@@ -50,12 +51,7 @@ def run(
             live.update(f"{sim_ms / 1000:7.1f} s  {phrase}  ({rtf:.2f}x real time)")
 
         result = run_plan(plan, scene, seed, max_time, video=video, progress=progress)
-    try:
-        from intentio.viz.report import write_run
-    except ImportError:
-        write_minimal_report(result, out)
-    else:
-        write_run(result, out)
+    write_run(result, out, force=True)  # --out was checked before the run
     verdict = "succeeded" if result.success else "did not succeed"
     console.print(
         f"{'interrupted: ' if result.interrupted else ''}plan {verdict}: order "
