@@ -87,7 +87,7 @@ def describe(agent: Agent) -> str:
         return "no action"
     phrase = agent.plan.phrase(action).replace("[", "").replace("]", "")
     parts = behaviour.split(".") if stage in ("grasp", "place") else [behaviour]
-    return " · ".join([f"{action} {phrase}".strip(), *(w.capitalize() for w in parts)])
+    return " · ".join([f"{action} {phrase}".strip(), *(w[:1].upper() + w[1:] for w in parts)])
 
 
 def _snapshot(agent: Agent, label: str) -> Snapshot:
