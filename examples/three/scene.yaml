@@ -6,5 +6,6 @@ objects:
   - {shape: plate, color: blue, position: [-0.12, 0.12]}
   - {shape: cylinder, color: green, position: [0.18, 0.12]}
   - {shape: plate, color: yellow, position: [-0.15, -0.12]}
-  - {shape: cube, color: magenta, position: [0.02, 0.0], yaw: 20}
+  - {shape: cube, color: magenta, position: [-0.02, 0.05], yaw: 20}
+  - {shape: plate, color: cyan, position: [0.05, -0.10]}
   - {shape: donut, color: orange, position: [0.05, 0.18]}
