@@ -613,6 +613,9 @@ class PerceptionParameters:
     ior_excitation_sigma: float = 1.5
     ior_saliency_gain: float = 1.5
     ior_memory_gain: float = 6.0
+    # closed loop: the search CoS holds the IOR down, so its trace decays (ior_trace_decay) and
+    # the next search starts afresh even without a task gap (target, then reference)
+    found_ior_reset: float = 20.0
     ior_attended_gain: float = 3.0
     # a mismatch also inhibits the fixated point itself (the sensed gaze, x 6: -5 + 6 > 0), so
     # a fixation on something without an attended object is not repeated
@@ -751,3 +754,59 @@ class SearchParameters:
     max_objects: int = 4  # index memory slices
     end_threshold: float = 0.5  # a CoS / failure node output above this ends the run
     task_gap: float = 400.0  # ms without the search task between two searches (next_search)
+
+
+# -- closed loop: height memory and the agent (agent/height_memory.py, agent/agent.py) --------
+@dataclass(frozen=True)
+class HeightMemoryParameters:
+    """Per object index, the perceived height of the object (MODEL.md 8: grasp and place
+    heights from perception): (N_O, arm height samples), one self-sustained peak per written
+    index. A write is the AND of the searched index, the attended height and the search CoS;
+    the motor's height fields read the target's and the reference's rows."""
+
+    tau: float = 40.0  # ms
+    resting_level: float = -5.0
+    noise: float = 0.02
+    beta: float = 100.0
+    # each (index, height) sample holds itself once written (-5 + 6 > 0), as the concept
+    # nodes do: no lateral spread, so a written peak keeps its width (a Gaussian kernel
+    # widened it over the axis within 0.2 s)
+    excitation: float = 6.0
+    write_gain: float = 2.0  # index + height + gate: -5 + 6 = +1 only with all three
+    height_sigma: float = 1.5  # samples: perception's height code resampled to the arm's
+    readout_tau: float = 20.0
+    readout_memory_gain: float = 3.0  # -5 + 3 + 3 = +1 only where a read index has a peak
+    readout_index_gain: float = 3.0
+
+
+@dataclass(frozen=True)
+class AgentParameters:
+    """The whole agent: the sub-networks' parameter sets, the Euler step, the control period
+    and the seed. One seed drives every noise source of the run (and nothing else)."""
+
+    dt: float = 5.0  # ms; tau >= 20 ms everywhere
+    control_period: float = 20.0  # ms: sense, think, act (the world's control period)
+    seed: int = 0
+    concepts: ConceptParameters = field(default_factory=ConceptParameters)
+    # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
+    # remembered cued hue out-voted the IOR and the saccades returned to it for ever). The
+    # sensed gaze at 4.3 (alone -0.7 < 0): the target peak over a thin object (the banana)
+    # blurs to only ~1.2 in the CoS field, which with 3.5 stayed at -0.35 and the camera
+    # waited on the banana for ever
+    perception: PerceptionParameters = field(
+        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3)
+    )
+    scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
+    index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
+    heights: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
+    relations: RelationParameters = field(default_factory=RelationParameters)
+    motor: MotorParameters = field(default_factory=MotorParameters)
+    # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action
+    roles_tau: float = 20.0
+    roles_match_gain: float = 2.0
+    roles_action_gain: float = 1.5
+    fixation_height: float = 0.03  # m: where a saccade aims (object middles)
+    # scene-memory recall into perception, times its port gain (8): a remembered cued object
+    # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
+    # were never looked at again and the search failed) ...
+    recall_gain: float = 1.0

@@ -93,6 +93,9 @@ def add_outcome(b: Parts) -> None:
         ComponentMultiply(b.name("table.gaze")),
         gain(p.ior_gaze_gain),
     )
+    # a found object ends the search: its IOR is cleared (the trace decays while the IOR is
+    # held down), so the next search may inspect every object again (closed loop)
+    b.link("search_cos", "ior", expand(table), gain(-p.found_ior_reset))
     b.link("mismatch", "fvf", expand(b.fovea), gain(-p.release_inhibition))
     b.link("mismatch", "saccade.cos", gain(-p.release_inhibition))
     b.node("failure", tau=p.failure_tau, self_excitation=p.failure_self_excitation)
