@@ -6,7 +6,7 @@ behaving as the paper describes); changes and additions are noted next to the va
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from intentio.plans.io import DEFAULT_MAX_ACTIONS, DEFAULT_MAX_OBJECTS
 
