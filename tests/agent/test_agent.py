@@ -59,15 +59,16 @@ def _fig1_events(seed: int, tmp_path: Path) -> tuple[object, list[dict]]:
     return result, read_events(out / "events.jsonl")
 
 
-A3_FIRST_STALLS = pytest.mark.xfail(
-    reason="known defect (issue 10): with this seed A3 is selected first and A4's 'right of O2' "
-    "stalls, because O2's place is written only by an earlier search of O2",
+A3_FIRST_GRASP = pytest.mark.xfail(
+    reason="known defect (issue 10): with this seed A3 comes first and A4 searches O2 as the "
+    "anchor of 'right of O2' (fixed); A1's donut is then located between it and the blue cube "
+    "beside it, the reach pushes the cube off the table and the donut lands 5 cm off the plate",
     strict=False,
 )
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [1, pytest.param(0, marks=A3_FIRST_STALLS)])
+@pytest.mark.parametrize("seed", [1, pytest.param(0, marks=A3_FIRST_GRASP)])
 def test_figure_1_plan_succeeds(seed, tmp_path):
     result, events = _fig1_events(seed, tmp_path)
     assert result.success, (result.order, result.stall)

@@ -35,12 +35,16 @@ def check_performance(plan, r: Rehearsal) -> list[str]:
         problems.append("an action completed twice")
     if r.max_simultaneous_actions != 1:
         problems.append(f"{r.max_simultaneous_actions} actions active at once")
-    for a, spec in plan.actions.items():
+    found: set[str] = set()  # objects whose place index memory holds, action by action
+    for a in r.order:
+        spec = plan.actions[a]
         expected = [spec.target, spec.reference]
+        anchor = plan.objects[spec.reference].anchor if spec.reference else None
+        if anchor is not None and anchor not in found:
+            expected.append(anchor)  # an unknown anchor is searched when its location is asked
         if r.objects[a] != expected:
-            problems.append(
-                f"{a} selected {r.objects[a]}, expected target then reference {expected}"
-            )
+            problems.append(f"{a} selected {r.objects[a]}, expected {expected}")
+        found.update(expected)
     for location, anchor in r.anchors.items():
         if plan.objects[location].anchor != anchor:
             problems.append(f"{location} read at {anchor}")

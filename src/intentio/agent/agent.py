@@ -26,10 +26,9 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
 * **occupied places** for the relation network: scene memory's memory summed over hue.
 * **grasp yaw**: the gripper keeps its default yaw (no orientation is perceived yet).
-* **known gap**: the relation network reads the anchor's place from index memory, which
-  holds it only if the anchor was searched before (as a role of an earlier action). With
-  Figure 1 in the order A3 first, A4's "right of O2" comes before O2 was ever searched, no
-  location forms and the run stalls in that relational search (seed 3 of 10).
+* **anchors**: the relation network reads the anchor's place from index memory; an anchor not
+  yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
+  searched first, selected by the conceptual structure's ``NEED`` nodes (see concepts.py).
 * **rest**: while no Transport intention is on and the arm target holds no peak, the read-out
   sends the arm to where it started (out of the camera's view): a body's rest posture, gated
   by the Transport node, not a decision (a parked arm hid the objects of the next search).

@@ -14,7 +14,7 @@ Node arrays (all AbsSigmoid, resting level -5)
     ``OC`` object concept x object, ``DR`` dependency relation (row = predecessor, column =
     successor; row 0 = start, column 0 = end), ``DONE`` / ``LAST`` (N_A+1) memory of finished
     and of the most recently finished action (``LAST_0`` = at the start), ``ACOS`` (N_A) action
-    condition of satisfaction, ``MATCH`` (N_A, N_O) object found during an action, ``FOUND``
+    condition of satisfaction, ``MATCH`` (N_A, N_O) role object found during an action, ``FOUND``
     (N_O) the perceptual match of the selected object, ``REL`` (N_O, N_O) which object a
     relational location is relative to.
 
@@ -29,6 +29,13 @@ Outputs for the rest of the agent (read their ``output``)
 Inputs from the rest of the agent (see :meth:`connect_match`, :meth:`connect_motor_cos`)
     the perceptual *match* (0-D; ANDed with the searched object index into ``FOUND``) and the
     motor *CoS* (0-D; ANDed with the active action index into ``ACOS``).
+
+Beyond the paper: anchors first. ``KNOWN`` (N_O) remembers which objects were found (so index
+memory holds their place); ``NEED`` (N_O) latches when a selected relational location is
+anchored at an object not yet known, and selects that anchor for a search of its own (it is
+not a role of the action, so its match does not count in ``MATCH``); once the anchor is known,
+``NEED`` releases it and the relational location is selected again. Without it, "right of O2"
+in an action performed before any action that searched O2 has no place to be read at.
 
 Beyond the paper: general partial orders. A precondition node ``PRE[p, a]`` per plan edge
 (MODEL.md 2.3) stays on until ``DONE_p``, and holds action ``a`` below threshold, so an action
@@ -275,6 +282,8 @@ def build_conceptual_structure(
     node_array("ACOS", (na,), tau=p.tau_fast)
     node_array("MATCH", (na, no), self_excitation=p.match_self_excitation)
     node_array("FOUND", (no,), tau=p.tau_fast)
+    node_array("KNOWN", (no,), tau=p.tau_fast, self_excitation=p.memory_self_excitation)
+    node_array("NEED", (no,), self_excitation=p.memory_self_excitation)
     node_array("START", (), self_excitation=p.memory_self_excitation)
     node_array("STALL", (), tau=p.stall_tau)
     node_array("complete", (), tau=p.tau_fast)
@@ -358,12 +367,30 @@ def build_conceptual_structure(
     connect("AC", "ACOS", action_max, StaticGain(p.cos_gain))
     connect("OC", "FOUND", object_max, StaticGain(p.match_gain))
     connect("FOUND", "MATCH", StaticGain(p.match_gain), Projection((1,), (na, no)))
-    connect("AC", "MATCH", action_max, StaticGain(p.match_gain), Projection((0,), (na, no)))
+    # only a role of the action counts as its match: an anchor searched on the way (below)
+    # must not stand in for the relational reference it anchors
+    connect("AT", "MATCH", StaticGain(p.match_gain))
+    connect("AR", "MATCH", StaticGain(p.match_gain))
     connect(
         "DONE",
         "MATCH",
         WeightMatrix(-p.done_inhibition * select_actions),
         Projection((0,), (na, no)),
+    )
+
+    # anchors first (beyond the paper): a relational location is read off its anchor's place
+    # in index memory, which holds it only once the anchor was found. KNOWN_o latches the
+    # first match of o; NEED_a latches while a location anchored at an unknown a is selected,
+    # and selects a itself (through a's plan pattern only) until a is known.
+    connect("FOUND", "KNOWN", StaticGain(p.known_gain))
+    connect("relative_to", "NEED", StaticGain(p.need_gain))
+    connect("KNOWN", "NEED", StaticGain(-p.need_release))
+    connect(
+        "NEED",
+        "OC",
+        spread_objects,
+        ComponentMultiply(PREFIX + "plan.OC"),
+        StaticGain(p.need_support / p.plan_memory),
     )
 
     # joins and waiting branches (beyond the paper) --------------------------------------------

@@ -55,6 +55,15 @@ class ConceptParameters:
     stall_drive: float = 7.0  # ... driven by START, ...
     stall_inhibition: float = 10.0  # ... held down while any action is active
     recall_gain: float = 3.0  # STALL and DONE_r re-boost row r (an AND)
+    # beyond the paper: anchors first (see concepts.py docstring)
+    # FOUND_o -> KNOWN_o (tau_fast): -5 + 8 crosses 0 ~20 ms into a match that lasts ~100 ms;
+    # self-excitation latches it
+    known_gain: float = 8.0
+    need_gain: float = 6.0  # relative_to_a -> NEED_a: -5 + 6 > 0 while a is unknown ...
+    need_release: float = 10.0  # ... KNOWN_a holds it at -5 + 6 - 10 (and releases a latch)
+    # NEED_a into a's bound OC nodes: -5 + 3 (plan) + 8 - 5 (the selected location inhibits)
+    # = +1, so the anchor wins over the location that asked for it
+    need_support: float = 8.0
 
     def validate(self) -> None:
         """Raise ValueError for unusable sizes."""
