@@ -153,3 +153,28 @@ def test_capacity_is_a_parameter():
     structure = build_conceptual_structure(Architecture(dt=2.0), params)
     with pytest.raises(ValueError, match="holds 2 and 8"):
         structure.load_plan(FIG1)
+
+
+def test_an_unknown_anchor_is_searched_first_and_is_not_a_role(fast_backend):
+    from intentio.plans.io import parse_plan_text
+
+    plan = parse_plan_text(
+        "objects: {X: [red, cube], Y: [green, plate]}\n"
+        "actions: {A1: {action: transport, target: X, reference: {right_of: Y}}}\n"
+    )
+    structure = rehearsal_architecture(plan, seed=0, backend=fast_backend)
+    arch = structure.architecture
+    y, location = structure.object_index["Y"], structure.object_index["right_of:Y"]
+    a1 = structure.action_index["A1"]
+    selected, matched_y = [], 0.0
+    while arch.time < 6000 and not structure.is_complete():
+        arch.run(duration=10.0)
+        now = structure.selected_objects()
+        if len(now) == 1 and (not selected or selected[-1] != now[0]):
+            selected.append(now[0])  # transitions (two on for a tick) are skipped
+        matched_y = max(matched_y, float(structure["MATCH"].output[a1, y]))
+    assert structure.is_complete()
+    assert selected == ["X", "right_of:Y", "Y", "right_of:Y"]
+    assert structure["KNOWN"].output[y] > 0.5 and structure["KNOWN"].output[location] > 0.5
+    assert matched_y < 0.5  # the anchor's match does not count as a found role
+    assert structure["NEED"].output.max() < 0.5  # released once the anchor is known
