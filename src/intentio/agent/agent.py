@@ -148,7 +148,7 @@ def build_agent(
         wire(arch, found, ci["match"])
         wire(arch, found, memory.inputs["gate"])
     wire(arch, c["searched"], memory.inputs["index"])
-    wire(arch, pe["attended_location"], memory.inputs["location"])
+    wire(arch, pe["attended_place"], memory.inputs["location"])
     wire(arch, relations.outputs["location"], memory.inputs["location"])
     wire(arch, c["searched"], heights.inputs["index"])
     wire(arch, pe["attended_height"], heights.inputs["height"])

@@ -678,6 +678,15 @@ class PerceptionParameters:
     fvf_excitation: float = 4.0
     fvf_sigma: float = 2.0
     fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
+    # the attended *place* (index memory's write location): the FVF's mass collected at the
+    # footprint centre of the object each retinal sample shows, relative to the largest, then
+    # blurred to an object-sized spot (samples of the 1 cm table grid). Where the FVF spills
+    # onto a neighbour that touches the fixated object in the image, the neighbour gets only
+    # its smaller share (below the write's AND), not a place between the two
+    place_sigma: float = 1.5
+    # relative mass ** 2: a neighbour with 60 % of the fixated object's mass gets 0.36, below
+    # the write's AND (-5 + 2 + 2 + 2 x 0.36 < 0)
+    place_contrast: float = 2.0
     # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
     # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
     feature_gain: float = 0.6

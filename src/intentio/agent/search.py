@@ -115,7 +115,7 @@ def build_search(
     wire(arch, OutputPort("standin.task"), perception.inputs["task"])
     wire(arch, OutputPort("standin.index"), memory.inputs["index"])
     wire(arch, OutputPort("standin.read"), memory.inputs["read.reach"])
-    wire(arch, perception.outputs["attended_location"], memory.inputs["location"])
+    wire(arch, perception.outputs["attended_place"], memory.inputs["location"])
     wire(arch, perception.outputs["match"], memory.inputs["gate"])
     scene = _add_scene_memory(arch, grid, perception) if scene_memory else None
     interface = PerceptionInterface(arch, perception, fixation_height=s.fixation_height)

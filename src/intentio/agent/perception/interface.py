@@ -29,7 +29,7 @@ import math
 from typing import Protocol
 
 import numpy as np
-from scipy.ndimage import grey_closing
+from scipy.ndimage import gaussian_filter, grey_closing
 
 from intentio.dft import Architecture
 from intentio.world.assets import CAMERA_MAST
@@ -106,6 +106,26 @@ class PerceptionInterface:
         np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
         return grey_closing(out, size=(3, 3), mode="constant")
 
+    def place_of(self, values: np.ndarray, object_xy: np.ndarray) -> np.ndarray:
+        """Per table cell the mass of ``values`` at the objects' footprint centres, relative to
+        the largest and sharpened, blurred to an object-sized spot (peak 1; all 0 when nothing
+        is held)."""
+        xy = np.asarray(object_xy, float).reshape(-1, 2)
+        weights = np.asarray(values, float).ravel()
+        rows, cols = self.grid.to_samples(xy[:, 0], xy[:, 1])
+        keep = np.isfinite(rows) & np.isfinite(cols) & (weights > 0)
+        r = np.rint(rows[keep]).astype(int)
+        c = np.rint(cols[keep]).astype(int)
+        inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
+        flat = np.ravel_multi_index((r[inside], c[inside]), self.grid.shape)
+        mass = np.bincount(flat, weights[keep][inside], minlength=self.grid.rows * self.grid.cols)
+        top = mass.max(initial=0.0)
+        if top <= 0:
+            return np.zeros(self.grid.shape)
+        relative = (mass / top) ** self.params.place_contrast
+        spot = gaussian_filter(relative.reshape(self.grid.shape), self.params.place_sigma)
+        return spot / spot.max()
+
     def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
         """Population code over height samples, weighted by saliency (objects, not table)."""
         d = np.asarray(height, float)[..., None] - self._height_centres
@@ -154,7 +174,10 @@ class PerceptionInterface:
         object_seen = (saliency >= self.params.object_fraction).astype(float)
         self._set("table.saliency", self.to_table(object_seen, xy))
         self._set("table.guidance", self.to_table(self._output("guidance"), self.periphery(xy)))
-        self._set("attended_location", self.to_table(self._output("fvf"), xy[fovea]))
+        fvf = self._output("fvf")
+        self._set("attended_location", self.to_table(fvf, xy[fovea]))
+        object_xy = xy if features.object_xy is None else np.asarray(features.object_xy, float)
+        self._set("attended_place", self.place_of(fvf, object_xy[fovea]))
         self._set("table.gaze", self.gaze_input(observation))
         self._set("camera_motion", self.camera_speed(observation))
 

@@ -61,6 +61,7 @@ SENSORS = (
     "table.guidance",
     "table.gaze",
     "attended_location",
+    "attended_place",
     "camera_motion",
 )
 
@@ -128,6 +129,7 @@ def build_perception(
         "table.guidance": table,
         "table.gaze": table,
         "attended_location": table,
+        "attended_place": table,
         "camera_motion": (),
     }
     for sensor in SENSORS:
@@ -158,6 +160,7 @@ def build_perception(
         "match": ("search_cos", ()),
         "failure": ("failure", ()),
         "attended_location": ("attended_location", table),
+        "attended_place": ("attended_place", table),  # one spot per attended object
         "attended_colour": ("attended_colour", (n_hue,)),
         "attended_shape": ("attended_shape", (n_shape,)),
         "attended_height": ("attended_height", (n_height,)),
