@@ -492,6 +492,10 @@ EXAMPLES = {
         ["g.Gauss input -> X.bin map", "X.output"],
     ),
     "IterativeBoost": ([("Boost Step", "0.1")], ["b.boost -> X.ready", "X.boost"]),
+    "cedar.dynamics.HebbianConnection": (
+        [("source dimension", "0"), ("source sizes", ""), ("target sizes", ["10"])],
+        ["g.Gauss input -> X.target field", "b.boost -> X.source node", "X.learned output"],
+    ),
     "cedar.dynamics.SpaceToRateCode": ([], ["g.Gauss input -> X.input", "X.output"]),
 }
 

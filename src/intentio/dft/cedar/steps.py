@@ -27,6 +27,7 @@ from ..couplings import (
     StaticGain,
 )
 from ..field import NeuralField
+from ..learning import HebbianConnection
 from ..memory import Preshape
 from ..operations import (
     AddConstant,
@@ -45,6 +46,7 @@ from ..space_codes import RateMatrixToSpaceCode, RateToSpaceCode, SpaceToRateCod
 from ..templates import BoxInput, ConstantInput, SpatialTemplate, UniformInput
 from . import couplings as c
 from . import elements as e
+from . import learning as hebb
 from . import processing as p
 from . import sources as s
 
@@ -158,6 +160,9 @@ TABLE: tuple[CedarStepType, ...] = (
     _row("cedar.dynamics.RateMatrixToSpaceCode", "processing", ["output"], ["bin map", "values"],
          p.read_rate_matrix_to_space, RateMatrixToSpaceCode, p.write_rate_matrix_to_space,
          element=True),
+    _row("cedar.dynamics.HebbianConnection", "processing", ["learned output"],
+         ["target field", "reward signal", "source node"], hebb.read_hebbian_connection,
+         HebbianConnection, hebb.write_hebbian_connection, element=True),
     # plugins (their class id is the C++ class name)
     _row("IterativeBoost", "processing", ["boost"], ["peak stop", "ready"],
          p.read_iterative_boost, IterativeBoost, p.write_iterative_boost, element=True),
