@@ -5,6 +5,12 @@ Run: ``python benchmarks/cedar_corpus.py DIR [--steps 200] [--backend numpy|numb
 
     git -C <mirror of cedar/cedar> archive HEAD resources examples tests | tar -x -C DIR
 
+or, from a snapshot that lacks its large binary files (``git archive`` then stops at the first
+missing blob), the JSON files one by one::
+
+    cd <mirror>; for f in $(git ls-tree -r --name-only HEAD resources examples tests |
+        grep json$); do mkdir -p "DIR/$(dirname "$f")"; git show "HEAD:$f" > "DIR/$f"; done
+
 (the files are third-party data: keep them out of this repository). JSON files that are not
 architectures (robot configurations, editor settings) are skipped. Each architecture is loaded
 as it is (``unknown="error"``), else with its unsupported steps as placeholders
