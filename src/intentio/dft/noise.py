@@ -54,6 +54,9 @@ def _tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 K_TABLE, W_TABLE, F_TABLE = _tables()
 K_SIGNED = K_TABLE.astype(np.int64)  # the kernel compares signed positions (all < 2**52)
+# the kernel's fast path indexes by the 9 low bits (layer, then sign): +-w and k per index
+SIGNED_W = np.concatenate([W_TABLE, -W_TABLE])
+SIGNED_K = np.concatenate([K_SIGNED, K_SIGNED])
 
 
 def seed_key(seed: int | None) -> np.uint64:
@@ -160,7 +163,7 @@ class NormalStream:
             except ImportError:
                 if use_numba:
                     raise
-        self._tables = (K_SIGNED, W_TABLE, F_TABLE)
+        self._tables = (K_SIGNED, W_TABLE, F_TABLE, SIGNED_W, SIGNED_K)
 
     def reset(self) -> None:
         """Back to the first sample."""

@@ -14,6 +14,7 @@ from .noise import EXTRA_PER_SAMPLE, GOLDEN, MIX1, MIX2, SLOW_SALT, TAIL, U53
 
 SHIFT_LAYER, SHIFT_SIGN, SHIFT_POSITION = np.uint64(8), np.uint64(9), np.uint64(11)
 LAYER_MASK = np.uint64(0xFF)
+SIGN_LAYER_MASK = np.uint64(0x1FF)
 POSITION_MASK = np.uint64(0xFFFFFFFFFFFFF)
 ONE = np.uint64(1)
 
@@ -66,17 +67,38 @@ def _slow(key, n, bits, k_table, w_table, f_table):
             return -x if (bits >> SHIFT_LAYER) & ONE else x
 
 
+@njit(cache=True, inline="always")
+def _fast(bits, signed_w, signed_k):
+    """The fast path: the value ``+-position * w[layer]`` and whether it is rejected (the sign
+    is folded into the table, as a coin-flip branch would mispredict half the time;
+    positions < 2**52 convert to float as signed integers, one instruction)."""
+    index = np.intp(bits & SIGN_LAYER_MASK)
+    position = np.int64((bits >> SHIFT_SIGN) & POSITION_MASK)
+    return float(position) * signed_w[index], position >= signed_k[index]
+
+
 @njit(cache=True)
-def fill_kernel(key, start, out, k_table, w_table, f_table):
+def fill_kernel(key, start, out, k_table, w_table, f_table, signed_w, signed_k):
     """Samples ``start .. start + out.size - 1`` into the 1-D array ``out`` (``k_table`` as
-    int64)."""
-    # branch-free fast path (the sign is a coin flip a branch would mispredict half the
-    # time; positions < 2**52 convert to float as signed integers, which is one instruction)
-    for i in range(out.size):
+    int64; ``signed_w``/``signed_k`` from :data:`intentio.dft.noise.SIGNED_W`/``SIGNED_K``)."""
+    # two samples per iteration: their hashes are independent, so the two multiply chains
+    # overlap (10 % faster than one at a time); the counter advances by addition
+    n = out.size
+    counter = key + (start + ONE) * GOLDEN
+    pairs = n - n % 2
+    for i in range(0, pairs, 2):
+        first, second = _mix(counter), _mix(counter + GOLDEN)
+        counter += GOLDEN + GOLDEN
+        out[i], reject_first = _fast(first, signed_w, signed_k)
+        out[i + 1], reject_second = _fast(second, signed_w, signed_k)
+        if reject_first | reject_second:
+            if reject_first:
+                out[i] = _slow(key, start + np.uint64(i), first, k_table, w_table, f_table)
+            if reject_second:
+                j = start + np.uint64(i + 1)
+                out[i + 1] = _slow(key, j, second, k_table, w_table, f_table)
+    for i in range(pairs, n):
         bits = _mix(key + (start + np.uint64(i) + ONE) * GOLDEN)
-        layer = np.intp(bits & LAYER_MASK)
-        position = np.int64((bits >> SHIFT_SIGN) & POSITION_MASK)
-        sign = 1.0 - 2.0 * float(np.int64((bits >> SHIFT_LAYER) & ONE))
-        out[i] = sign * (float(position) * w_table[layer])
-        if position >= k_table[layer]:
+        out[i], reject = _fast(bits, signed_w, signed_k)
+        if reject:
             out[i] = _slow(key, start + np.uint64(i), bits, k_table, w_table, f_table)
