@@ -9,6 +9,7 @@ so ratios stay meaningful when the absolute numbers suffer from other jobs.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -98,8 +99,11 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats")
     args = parser.parse_args()
     repeats = 3 if args.quick else 7
+    before = os.getloadavg()[0]
     generator_table(repeats)
     design_table(500 if args.quick else 2000, 3 if args.quick else 5)
+    after = os.getloadavg()[0]
+    print(f"load average (1 min) {before:.2f} before, {after:.2f} after, on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":
