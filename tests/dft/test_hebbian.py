@@ -287,3 +287,31 @@ def test_sizes_that_do_not_match_the_connected_field_are_named(tmp_path):
         load_cedar(cedar_file(tmp_path, steps, WIRING))
     with pytest.raises(ParameterError, match="Oja's rule connects a node to a field of up to 2-D"):
         HebbianConnection("bad", source_sizes=(5,), target_sizes=(5, 5))
+
+
+CAREN_INSTANCE = {  # "Hebbian Connection 7" of Sehrispk/webots_templates' CAREN architecture
+    **{"learning rule": "Oja's Rule", "time scale": "1", "time scale decay": "0"},
+    **{"learning rate": "0.01", "fixed reward duration": "false", "reward duration": "200"},
+    **{"manual weights": "true", "weight centers": ["4"], "weight sigmas": ["0.01"]},
+    **{"weight amplitude": "1", "weight init value": "0", "weight init noise": "0.001"},
+    "f (source sigmoid)": {"type": "cedar.aux.math.HeavisideSigmoid", "threshold": "0.5"},
+    "g (reward sigmoid)": {"type": "cedar.aux.math.HeavisideSigmoid", "threshold": "0.5"},
+    "h (target sigmoid)": LINEAR,
+}
+
+
+def test_a_real_instance_projects_its_node_onto_one_colour_until_it_learns(tmp_path):
+    steps = [
+        gauss("t", (10,), 1.0, (7,), (1.0,)),
+        boost("s"),
+        boost("r", active=False),
+        hebb(**CAREN_INSTANCE),
+        out((10,)),
+    ]
+    arch = load_cedar(cedar_file(tmp_path, steps, WIRING))
+    arch.run(steps=3)  # no reward yet: the node lights sample 4 (sigma 0.01 ~ one sample)
+    np.testing.assert_allclose(arch["out"].activation, np.eye(10)[4], atol=1e-300)
+    arch["r"].active = True
+    arch.run(steps=50)  # then W -> h(t) with dt/tau * rate = 0.01 per ms
+    h = profile(10, 1.0, 7, 1.0)
+    np.testing.assert_allclose(arch["X"].weights, h + (np.eye(10)[4] - h) * 0.99**50)

@@ -75,30 +75,15 @@ class HebbianConnection(Processing):
     input_slots = ("target field", "reward signal", "source node")
     required_slots = ()
     shape_slot = None
+    # fmt: off
     parameters = (
-        "source_sizes",
-        "target_sizes",
-        "rule",
-        "learning_rate",
-        "time_scale",
-        "decay_time_scale",
-        "source_sigmoid",
-        "reward_sigmoid",
-        "target_sigmoid",
-        "fixed_reward_duration",
-        "reward_duration",
-        "manual_weights",
-        "weight_amplitude",
-        "weight_centers",
-        "weight_sigmas",
-        "weight_init_value",
-        "weight_init_noise",
-        "tau_weights",
-        "tau_theta",
-        "min_theta",
-        "use_fixed_theta",
-        "fixed_theta",
+        "source_sizes", "target_sizes", "rule", "learning_rate", "time_scale",
+        "decay_time_scale", "source_sigmoid", "reward_sigmoid", "target_sigmoid",
+        "fixed_reward_duration", "reward_duration", "manual_weights", "weight_amplitude",
+        "weight_centers", "weight_sigmas", "weight_init_value", "weight_init_noise",
+        "tau_weights", "tau_theta", "min_theta", "use_fixed_theta", "fixed_theta",
     )
+    # fmt: on
 
     def __init__(
         self,
