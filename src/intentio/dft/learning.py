@@ -328,7 +328,7 @@ class HebbianConnection(Processing):
     def _read_out(self, source: np.ndarray) -> np.ndarray:
         w = self._weights
         if self.rule == "bcm":
-            return np.einsum("xyf,xyfd->xyd", source, w)
+            return np.matmul(source[:, :, None, :], w)[:, :, 0, :]  # per (x, y): s^T W
         if not self.source_sizes:
             return w * float(self.source_sigmoid(source))
         if not self.target_sizes:
