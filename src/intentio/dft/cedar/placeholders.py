@@ -3,6 +3,7 @@ slot in use, the step itself kept (parameters and inputs) so that saving writes 
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -42,7 +43,16 @@ def add_placeholders(
                 "consumes": consumes,
             }
         )
-        originals[name] = {"type": step.type, "params": step.params, "inputs": [], "outputs": {}}
+        # a slot the file connects more than once is a collection; any other takes one
+        # connection, so the writer sums what arrives there (e.g. through a Sum step) again
+        direct = Counter(ds for _, _, d, ds in graph.edges if d == name)
+        originals[name] = {
+            "type": step.type,
+            "params": step.params,
+            "inputs": [],
+            "outputs": {},
+            "collections": sorted(slot for slot, n in direct.items() if n > 1),
+        }
         for slot in slots:
             element = ctx.element_name(name, slot)
             shape, how = placeholder_shape(ctx.path, arch, step, slot, routes)

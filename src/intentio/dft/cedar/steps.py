@@ -10,6 +10,10 @@ a step is *unsupported* exactly when its type is not in the table. Roles:
   that sees all its inputs at once (non-linear and multi-operand steps). ``route`` replaces
   ``read`` for steps whose coupling depends on their other inputs; ``as_element`` decides per
   instance that a coupling step must be an element after all.
+
+``collections`` names the input slots cedar declares as collections (several connections,
+each kept); every other cedar slot takes one connection, so the writer sums several through a
+``Sum`` step.
 """
 
 from __future__ import annotations
@@ -70,6 +74,7 @@ class CedarStepType:
     read_element: Callable[..., Any] | None = None
     aliases: tuple[str, ...] = ()
     written_as: str | None = None  # the cedar type written for this row's engine type
+    collections: tuple[str, ...] = ()  # input slots that take several connections in cedar
 
     @property
     def short_name(self) -> str:
@@ -94,7 +99,7 @@ MULTIPLY = dict(
 TABLE: tuple[CedarStepType, ...] = (
     # -- dynamics
     _row("cedar.dynamics.NeuralField", "dynamic", FIELD_OUTPUTS, ["input"],
-         e.read_field, NeuralField, e.write_field),
+         e.read_field, NeuralField, e.write_field, collections=("input",)),
     _row("cedar.dynamics.Preshape", "dynamic", ["activation"], ["input", "peak detector"],
          e.read_preshape, Preshape, e.write_preshape),
     # -- sources
@@ -123,12 +128,14 @@ TABLE: tuple[CedarStepType, ...] = (
          as_element=p.convolution_needs_element, read_element=p.read_kernel_convolution),
     _row("cedar.processing.Flip", "processing", ["output"], ["input"],
          c.read_flip, Flip, c.write_flip),
-    _row("cedar.processing.steps.Sum", "processing", ["sum"], ["terms"], c.read_identity),
+    _row("cedar.processing.steps.Sum", "processing", ["sum"], ["terms"], c.read_identity,
+         collections=("terms",)),
     _row("cedar.processing.steps.MatrixTypeConverter", "processing", ["converted matrix"],
          ["matrix"], c.read_identity),
     _row("cedar.processing.ComponentMultiply", "processing", ["product"], ["operands"],
          c.read_identity, ComponentMultiply, c.write_multiply,
-         aliases=("cedar.processing.steps.ComponentMultiply",), **MULTIPLY),
+         aliases=("cedar.processing.steps.ComponentMultiply",), collections=("operands",),
+         **MULTIPLY),
     _row("cedar.processing.Resize", "processing", ["output"], ["input"],
          c.read_resize, Resize, c.write_resize),
     _row("cedar.processing.MatrixSlice", "processing", ["slice"], ["matrix"],
@@ -172,7 +179,7 @@ TABLE: tuple[CedarStepType, ...] = (
          element=True, written_as="cedar.processing.steps.Convolution"),
     _row("intentio.Product", "processing", ["product"], ["operands"],
          p.read_product, Product, p.write_product, element=True,
-         written_as="cedar.processing.ComponentMultiply"),
+         written_as="cedar.processing.ComponentMultiply", collections=("operands",)),
 )
 # fmt: on
 # couplings without a step of their own in the table, written as the step they come from
@@ -221,6 +228,18 @@ def writer_for(obj: object) -> tuple[str, Callable[..., Any], tuple[str, ...]] |
             name, write = EXTRA_WRITERS[cls]
             return name, write, STEPS[name].outputs
     return None
+
+
+def input_collections(obj: object) -> tuple[str, ...]:
+    """The input slots of an engine element's cedar step that take several connections."""
+    for cls in type(obj).__mro__:
+        row = _BY_ENGINE_TYPE.get(cls)
+        if row is not None:
+            return row.collections
+    return ()
+
+
+SUM = "cedar.processing.steps.Sum"
 
 
 def supported_types() -> list[CedarStepType]:

@@ -11,8 +11,8 @@ from ...atomic import atomic_path
 from ..architecture import Architecture
 from ..element import Element
 from ..field import NeuralField
-from .format import CedarFormatError
-from .steps import writer_for
+from .format import CedarFormatError, Obj
+from .steps import SUM, input_collections, writer_for
 from .values import Pairs, encode
 
 
@@ -41,6 +41,7 @@ class _Writer:
             for element, slot in info["outputs"].items()
         }
         self.originals = originals
+        self.names: set[str] = set()
 
     def endpoint(self, name: str, read: str = "output") -> str:
         """'step.slot' of an element's output (or of a field's activation)."""
@@ -52,8 +53,8 @@ class _Writer:
             return f"{name}.{'activation' if read == 'activation' else 'sigmoided activation'}"
         return f"{name}.{_element_step(element)[2][0]}"
 
-    def chain(self, label: str, source: str, read: str, couplings, target: str) -> None:
-        """Steps for ``couplings`` from ``source`` to the endpoint ``target``."""
+    def chain(self, label: str, source: str, read: str, couplings) -> str:
+        """Steps for ``couplings`` from ``source``; the endpoint of what comes out."""
         current = self.endpoint(source, read)
         for k, coupling in enumerate(couplings):
             name = f"{label} [{k}] {type(coupling).__name__}"
@@ -64,36 +65,72 @@ class _Writer:
                 )
             step_type, write, _ = found
             params, in_slot, out_slot, reads = write(coupling, name)
-            self.steps.append((step_type, params))
+            self.add_step(step_type, params)
             self.connections.append({"source": current, "target": f"{name}.{in_slot}"})
             for other, slot in reads:
                 self.connections.append(
                     {"source": self.endpoint(other), "target": f"{name}.{slot}"}
                 )
             current = f"{name}.{out_slot}"
-        self.connections.append({"source": current, "target": target})
+        return current
+
+    def add_step(self, step_type: str, params) -> None:
+        name = params.get("name")
+        if name in self.names:
+            raise CedarFormatError(
+                f"two steps would be named '{name}' in the cedar file; rename the element"
+            )
+        self.names.add(name)
+        self.steps.append((step_type, params))
+
+    def deliver(self, step: str, slot: str, sources: list[str], collection: bool) -> None:
+        """Connect ``sources`` to ``step.slot``. cedar's slots other than collections take
+        one connection (a second replaces nothing, it is refused), so several arrive summed
+        through a Sum step, which is what the engine does with them."""
+        if len(sources) > 1 and not collection:
+            name = f"{step} [{slot}] Sum"
+            self.add_step(SUM, {"name": name})
+            for source in sources:
+                self.connections.append({"source": source, "target": f"{name}.terms"})
+            sources = [f"{name}.sum"]
+        for source in sources:
+            self.connections.append({"source": source, "target": f"{step}.{slot}"})
 
 
 def save_cedar(architecture: Architecture, path: str | os.PathLike) -> Path:
     """Write ``architecture`` as a cedar file (atomically). Each coupling becomes a processing
     step named ``<source> -> <target> [i] [k] <Type>``; placeholders of unsupported steps are
-    written back as those steps with their parameters and inputs. ``load_cedar`` reads the
+    written back as those steps with their parameters and inputs. Several connections into a
+    slot that takes one in cedar (all but a field's input, Sum's terms and ComponentMultiply's
+    operands) arrive through a Sum step ``<target> [<slot>] Sum``. ``load_cedar`` reads the
     file back to the same architecture."""
     w = _Writer(architecture)
     for e in architecture.elements.values():
         if e.name in w.placeholder_of:
             continue
         step_type, params, _ = _element_step(e)
-        w.steps.append((step_type, params))
-    for info in w.originals.values():
-        w.steps.append((info["type"], info["params"]))
+        w.add_step(step_type, params)
+    for step, info in w.originals.items():
+        # a step inside a group is known by its qualified name; the file written is flat
+        w.add_step(
+            info["type"], Obj([(k, step if k == "name" else v) for k, v in info["params"].items()])
+        )
+    arriving: dict[tuple[str, str], list[str]] = {}
     for index, c in enumerate(architecture.connections):
         label = f"{c.source.name} -> {c.target.name} [{index}]"
-        w.chain(label, c.source.name, c.read, c.couplings, f"{c.target.name}.{c.slot}")
+        end = w.chain(label, c.source.name, c.read, c.couplings)
+        arriving.setdefault((c.target.name, c.slot), []).append(end)
     for step, info in w.originals.items():
         for k, i in enumerate(info["inputs"]):
             label = f"{i['source']} -> {step} [in {k}]"
-            w.chain(label, i["source"], i["read"], i["couplings"], f"{step}.{i['slot']}")
+            end = w.chain(label, i["source"], i["read"], i["couplings"])
+            arriving.setdefault((step, i["slot"]), []).append(end)
+    for (step, slot), sources in arriving.items():
+        if step in w.originals:
+            collection = slot in w.originals[step].get("collections", (slot,))
+        else:
+            collection = slot in input_collections(architecture[step])
+        w.deliver(step, slot, sources, collection)
     document = {
         "meta": {"format": "1"},
         "steps": w.steps,
