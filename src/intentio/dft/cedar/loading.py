@@ -14,8 +14,6 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from ..architecture import Architecture
 from ..couplings import Coupling, Projection
 from ..element import Element
@@ -61,10 +59,9 @@ class Context:
         indirect = [i for i, o in enumerate(operands) if not self.is_element_output(*o)]
         if len(indirect) > 1:
             return None
-        if indirect:
-            return indirect[0]
-        sizes = [self.size_of(s) for s, _ in operands]
-        return sizes.index(max(sizes))
+        # all read each step: the first carries (0-D operands are scalars on either side),
+        # which is the operand save_cedar writes first, so a round trip keeps the carrier
+        return indirect[0] if indirect else 0
 
     def element_name(self, name: str, slot: str) -> str:
         """The element an output slot is read from: the step itself, or for an unsupported
@@ -72,12 +69,6 @@ class Context:
         if lookup(self.graph.steps[name].type) is None and len(_out_slots(self.graph, name)) > 1:
             return f"{name}.{slot}"
         return name
-
-    def size_of(self, name: str) -> int:
-        sizes = self.graph.steps[name].params.get("sizes")
-        if isinstance(sizes, list):
-            return int(np.prod([int(float(v)) for v in sizes]))
-        return 1
 
 
 def _role(ctx: Context, step: Step) -> str:
@@ -92,6 +83,37 @@ def _role(ctx: Context, step: Step) -> str:
     if row.as_element is not None and row.as_element(ctx, step):
         return "element"
     return "coupling"
+
+
+def _roles(ctx: Context) -> dict[str, str]:
+    """The role of every step. A step whose row decides per instance (``as_element``) asks
+    whether its operands are elements' outputs, so it is decided after the steps that are
+    elements anyway, and again until no decision changes: an upstream step that becomes an
+    element makes its output an element's output, whatever the order of steps in the file."""
+    roles = {step.name: _role(ctx, step) for step in ctx.graph.steps.values()}
+    ctx.element_steps |= {name for name, role in roles.items() if role == "element"}
+    deciding = [
+        step
+        for step in ctx.graph.steps.values()
+        if step.kind != "connector"
+        and (row := lookup(step.type)) is not None
+        and row.as_element is not None
+        and row.role == "processing"
+        and not row.element
+    ]
+    for _ in range(len(deciding) + 1):
+        changed = False
+        for step in deciding:
+            role = _role(ctx, step)
+            if role != roles[step.name]:
+                roles[step.name], changed = role, True
+                if role == "element":
+                    ctx.element_steps.add(step.name)
+                else:
+                    ctx.element_steps.discard(step.name)
+        if not changed:
+            return roles
+    raise CedarFormatError(f"{ctx.path}: processing steps decide their roles in a loop")
 
 
 def _out_slots(graph: Graph, name: str) -> list[str]:
@@ -201,11 +223,7 @@ def load_cedar(
         if s.kind != "connector"
         and (lookup(s.type) is None or lookup(s.type).role in ("dynamic", "source"))
     }
-    roles: dict[str, str] = {}
-    for step in graph.steps.values():  # elements first: as_element hooks ask about them
-        roles[step.name] = _role(ctx, step)
-        if roles[step.name] == "element":
-            ctx.element_steps.add(step.name)
+    roles = _roles(ctx)
     _check_output_slots(ctx, roles)
     routes: list[Route] = []
     sinks: list[Route] = []

@@ -32,9 +32,11 @@ from .values import (
 
 
 def convolution_needs_element(ctx, step: Step) -> bool:
-    """A Convolution whose kernel comes through other steps convolves two signals."""
+    """A Convolution whose kernel comes through other steps (or is the sum of several
+    connections, as files written before the kernel's Sum step have it) convolves two
+    signals."""
     kernels = ctx.operands(step.name, "kernel")
-    return bool(kernels) and not ctx.is_element_output(*kernels[0])
+    return len(kernels) > 1 or (bool(kernels) and not ctx.is_element_output(*kernels[0]))
 
 
 def read_kernel_convolution(step: Step, path: str) -> KernelConvolution:

@@ -5,6 +5,7 @@ unsupported steps are written back as the steps they stand for."""
 from __future__ import annotations
 
 import os
+from collections import Counter
 from pathlib import Path
 
 from ...atomic import atomic_path
@@ -83,18 +84,17 @@ class _Writer:
         self.names.add(name)
         self.steps.append((step_type, params))
 
-    def deliver(self, step: str, slot: str, sources: list[str], collection: bool) -> None:
-        """Connect ``sources`` to ``step.slot``. cedar's slots other than collections take
-        one connection (a second replaces nothing, it is refused), so several arrive summed
-        through a Sum step, which is what the engine does with them."""
-        if len(sources) > 1 and not collection:
-            name = f"{step} [{slot}] Sum"
+    def target_of(self, step: str, slot: str, summed: bool) -> str:
+        """Where a path into ``step.slot`` ends: the slot itself, or when ``summed`` (several
+        paths into a slot that takes one connection in cedar) the terms of a Sum step that
+        feeds the slot, which is what the engine does with them."""
+        if not summed:
+            return f"{step}.{slot}"
+        name = f"{step} [{slot}] Sum"
+        if name not in self.names:
             self.add_step(SUM, {"name": name})
-            for source in sources:
-                self.connections.append({"source": source, "target": f"{name}.terms"})
-            sources = [f"{name}.sum"]
-        for source in sources:
-            self.connections.append({"source": source, "target": f"{step}.{slot}"})
+            self.connections.append({"source": f"{name}.sum", "target": f"{step}.{slot}"})
+        return f"{name}.terms"
 
 
 def save_cedar(architecture: Architecture, path: str | os.PathLike) -> Path:
@@ -115,22 +115,23 @@ def save_cedar(architecture: Architecture, path: str | os.PathLike) -> Path:
         w.add_step(
             info["type"], Obj([(k, step if k == "name" else v) for k, v in info["params"].items()])
         )
-    arriving: dict[tuple[str, str], list[str]] = {}
-    for index, c in enumerate(architecture.connections):
-        label = f"{c.source.name} -> {c.target.name} [{index}]"
-        end = w.chain(label, c.source.name, c.read, c.couplings)
-        arriving.setdefault((c.target.name, c.slot), []).append(end)
-    for step, info in w.originals.items():
-        for k, i in enumerate(info["inputs"]):
-            label = f"{i['source']} -> {step} [in {k}]"
-            end = w.chain(label, i["source"], i["read"], i["couplings"])
-            arriving.setdefault((step, i["slot"]), []).append(end)
-    for (step, slot), sources in arriving.items():
+    paths = [
+        (c.source.name, c.read, c.couplings, c.target.name, c.slot, f"[{index}]")
+        for index, c in enumerate(architecture.connections)
+    ] + [
+        (i["source"], i["read"], i["couplings"], step, i["slot"], f"[in {k}]")
+        for step, info in w.originals.items()
+        for k, i in enumerate(info["inputs"])
+    ]
+    arriving = Counter((step, slot) for *_, step, slot, _ in paths)
+    for source, read, couplings, step, slot, index in paths:
         if step in w.originals:
             collection = slot in w.originals[step].get("collections", (slot,))
         else:
             collection = slot in input_collections(architecture[step])
-        w.deliver(step, slot, sources, collection)
+        end = w.chain(f"{source} -> {step} {index}", source, read, couplings)
+        summed = arriving[(step, slot)] > 1 and not collection
+        w.connections.append({"source": end, "target": w.target_of(step, slot, summed)})
     document = {
         "meta": {"format": "1"},
         "steps": w.steps,
