@@ -315,3 +315,30 @@ def test_a_real_instance_projects_its_node_onto_one_colour_until_it_learns(tmp_p
     arch.run(steps=50)  # then W -> h(t) with dt/tau * rate = 0.01 per ms
     h = profile(10, 1.0, 7, 1.0)
     np.testing.assert_allclose(arch["X"].weights, h + (np.eye(10)[4] - h) * 0.99**50)
+
+
+def test_hebbian_connection_is_exported_from_intentio_dft():
+    """Built from intentio.dft's own names (no cedar file), the outstar learns as above."""
+    import intentio.dft as dft
+    from intentio.dft import HebbianConnection as Exported
+
+    assert Exported is HebbianConnection and "HebbianConnection" in dft.__all__
+    arch = dft.Architecture(dt=1.0, seed=0)
+    arch.add(dft.GaussInput("t", sizes=(10,), amplitude=0.8, centers=(3,), sigmas=(2.0,)))
+    arch.add(dft.Boost("s"))
+    arch.add(dft.Boost("r"))
+    learner = arch.add(
+        Exported(
+            "X",
+            target_sizes=(10,),
+            learning_rate=0.1,
+            manual_weights=True,
+            weight_amplitude=1.0,
+            weight_centers=(5,),
+            weight_sigmas=(2,),
+        )
+    )
+    for source, slot in (("t", "target field"), ("s", "source node"), ("r", "reward signal")):
+        arch.connect(source, learner, slot=slot)
+    arch.run(steps=7)
+    np.testing.assert_allclose(learner.weights, H + (W0 - H) * 0.9**7, rtol=1e-12)

@@ -40,6 +40,7 @@ from .errors import (
 )
 from .field import NeuralField
 from .kernels import BoxKernel, GaussKernel, Kernel
+from .learning import HebbianConnection
 from .memory import Preshape
 from .noise import NormalStream
 from .operations import (
@@ -113,6 +114,7 @@ __all__ = [
     "Flip",
     "GaussInput",
     "GaussKernel",
+    "HebbianConnection",
     "HeavisideSigmoid",
     "Kernel",
     "KernelSizeError",
