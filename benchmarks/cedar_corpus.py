@@ -16,13 +16,18 @@ architectures (robot configurations, editor settings) are skipped. Each architec
 as it is (``unknown="error"``), else with its unsupported steps as placeholders
 (``unknown="external"``), then compiled and run for ``--steps`` Euler steps from rest with the
 file's own noise. A run *diverges* when an activation leaves +-1e6 or stops being finite.
-Prints one Markdown row per file, totals, and the unsupported step types by number of files.
+Every file that loads is also saved with ``save_cedar`` and loaded again; the *round trip* is
+lossless when both architectures have the same elements (names, types, shapes, parameters),
+connections (source, target, slot, read, couplings and their parameters), dt and unsupported
+steps (``intentio.dft.cedar.compare.differences``). Prints one Markdown row per file, totals,
+and the unsupported step types by number of files.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import tempfile
 import time
 import warnings
 from collections import Counter
@@ -30,7 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
-from intentio.dft import CedarFormatError, DFTError, UnsupportedStepError, load_cedar
+from intentio.dft import CedarFormatError, DFTError, UnsupportedStepError, load_cedar, save_cedar
+from intentio.dft.cedar.compare import differences
 
 LIMIT = 1e6
 
@@ -78,6 +84,7 @@ def try_file(path: Path, steps: int, backend: str) -> dict:
     row["load ms"] = (time.perf_counter() - start) * 1e3
     row["elements"] = len(arch)
     row["dt"] = arch.dt
+    row["round trip"] = round_trip(arch, "external" if row["unsupported"] else "error")
     arch.backend = backend
     start = time.perf_counter()
     try:
@@ -96,6 +103,17 @@ def try_file(path: Path, steps: int, backend: str) -> dict:
     finite = all(np.all(np.isfinite(s)) and np.all(np.abs(s) < LIMIT) for s in states)
     row["run"] = "runs" if finite else "diverges"
     return row
+
+
+def round_trip(arch, unknown: str) -> str:
+    """'lossless', or what a save and a second load changed (before the run)."""
+    with tempfile.TemporaryDirectory() as scratch:
+        try:
+            again = load_cedar(save_cedar(arch, Path(scratch) / "again.json"), unknown=unknown)
+        except Exception as exc:  # a file the writer cannot write or read back: say so
+            return f"fails: {type(exc).__name__}: {first_line(exc)}"
+    found = differences(arch, again, limit=1)
+    return "lossless" if not found else f"differs: {found[0][:100].replace('|', '/')}"
 
 
 def backend_difference(path: Path, load: str, steps: int) -> float:
@@ -132,8 +150,11 @@ def main() -> None:
             if r.get("run") == "runs":
                 r["difference"] = backend_difference(r["file"], r["load"], args.steps)
     print(f"## cedar files under {args.directory} ({args.steps} steps, {args.backend})\n")
-    print("| file | load | elements | dt ms | run | load ms | run ms | numba diff | note |")
-    print("|---|---|---:|---:|---|---:|---:|---:|---|")
+    print(
+        "| file | load | elements | dt ms | run | load ms | run ms | numba diff | round trip "
+        "| note |"
+    )
+    print("|---|---|---:|---:|---|---:|---:|---:|---|---|")
     for r in rows:
         name = r["file"].relative_to(args.directory)
         note = r.get("error", "")
@@ -145,7 +166,7 @@ def main() -> None:
         print(
             f"| {name} | {r['load']} | {r.get('elements', '')} | {r.get('dt', '')} | "
             f"{r.get('run', '')} | {r.get('load ms', 0):.0f} | {r.get('run ms', 0):.0f} | "
-            f"{difference} | {note} |"
+            f"{difference} | {r.get('round trip', '')} | {note} |"
         )
     loads = Counter(r["load"] for r in rows)
     runs = Counter(r.get("run", "not run") for r in rows)
@@ -154,7 +175,10 @@ def main() -> None:
         f"{loads['external']} with unknown='external', {loads['fails']} do not load"
         f" ({loads['crashes']} crash); "
         f"{runs['runs']} run {args.steps} steps, {runs['diverges']} diverge, "
-        f"{runs['fails']} fail at compile or run time."
+        f"{runs['fails']} fail at compile or run time; "
+        f"{sum(r.get('round trip') == 'lossless' for r in rows)} of the "
+        f"{loads['as is'] + loads['external']} that load round-trip losslessly "
+        "(load -> save_cedar -> load)."
     )
     by_type = Counter(t for r in rows for t in set(r["unsupported"]))
     if by_type:

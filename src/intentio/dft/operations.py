@@ -21,25 +21,54 @@ def _scalar(shape: tuple[int, ...]) -> bool:
 
 class Product(Processing):
     """cedar's ComponentMultiply when more than one operand is processed: the element-wise
-    product of everything connected to ``operands``; 0-D operands are scalar factors."""
+    product of its operands; 0-D operands are scalar factors. With ``operands=0`` every
+    connection to the slot ``operands`` is one factor; with ``operands=n`` the factors are
+    the slots ``operand 0`` ... ``operand n-1``, each the sum of what it receives (a cedar
+    operand that comes from a step several paths feed, such as a Sum)."""
 
-    input_slots = ("operands",)
-    separate_slots = ("operands",)
-    required_slots = ("operands",)
-    shape_slot = "operands"
+    parameters = ("operands",)
+
+    def __init__(self, name: str, operands: int = 0) -> None:
+        super().__init__(name)
+        if int(operands) != operands or operands < 0:
+            raise ParameterError(f"Product '{name}': operands must be a count >= 0")
+        self.operands = int(operands)
+
+    @property
+    def input_slots(self) -> tuple[str, ...]:  # type: ignore[override]
+        if not self.operands:
+            return ("operands",)
+        return tuple(f"operand {i}" for i in range(self.operands))
+
+    @property
+    def separate_slots(self) -> tuple[str, ...]:  # type: ignore[override]
+        return () if self.operands else ("operands",)
+
+    @property
+    def required_slots(self) -> tuple[str, ...]:  # type: ignore[override]
+        return self.input_slots
+
+    def input_shape_for(self, slot, output_shape):
+        return tuple(output_shape) if slot in self.input_slots else None
+
+    def _factors(self, by_slot):
+        if not self.operands:
+            return list(by_slot["operands"])
+        return [x for slot in self.input_slots for x in by_slot[slot][:1]]
 
     def output_shape(self, shapes):
-        arrays = [s for s in shapes["operands"] if not _scalar(s)]
+        factors = self._factors(shapes)
+        arrays = [s for s in factors if not _scalar(s)]
         if len(set(arrays)) > 1:
             raise ShapeMismatchError(
                 f"Product '{self.name}': operands of shapes {sorted(set(arrays))}; multiply "
                 "arrays of one shape (and any number of nodes)"
             )
-        return arrays[0] if arrays else (shapes["operands"][0] if shapes["operands"] else ())
+        return arrays[0] if arrays else (factors[0] if factors else ())
 
     def compute(self, inputs: Inputs, out: np.ndarray, dt: float) -> None:
         out.fill(1.0)
-        for x in inputs["operands"]:
+        for x in self._factors(inputs):
             out *= x.reshape(()) if (_scalar(x.shape) and x.shape != out.shape) else x
 
 

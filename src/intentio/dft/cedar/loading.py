@@ -50,8 +50,22 @@ class Context:
         """(step, output slot) feeding ``name`` (on ``slot``, or on any slot)."""
         return [(s, ss) for s, ss, d, ds in self.graph.edges if d == name and slot in (None, ds)]
 
+    def through_connectors(self, name: str, slot: str) -> tuple[str, str]:
+        """The step output that reaches ``name.slot`` through group connectors, each fed by
+        one connection (a connector passes its input on unchanged)."""
+        seen = set()
+        while self.graph.steps[name].kind == "connector" and name not in seen:
+            seen.add(name)
+            feeding = self.operands(name, None)
+            if len(feeding) != 1:
+                break
+            name, slot = feeding[0]
+        return name, slot
+
     def is_element_output(self, name: str, slot: str) -> bool:
-        """True when ``name.slot`` is an element's output (what couplings may read each step)."""
+        """True when ``name.slot`` is an element's output (what couplings may read each step),
+        directly or through group connectors."""
+        name, slot = self.through_connectors(name, slot)
         return name in self.element_steps and slot != "activation"
 
     def multiply_carrier(self, name: str, operands: list[tuple[str, str]]) -> int | None:
@@ -65,7 +79,9 @@ class Context:
 
     def element_name(self, name: str, slot: str) -> str:
         """The element an output slot is read from: the step itself, or for an unsupported
-        step with several output slots in use, its placeholder ``'step.slot'``."""
+        step with several output slots in use, its placeholder ``'step.slot'`` (seen through
+        group connectors)."""
+        name, slot = self.through_connectors(name, slot)
         if lookup(self.graph.steps[name].type) is None and len(_out_slots(self.graph, name)) > 1:
             return f"{name}.{slot}"
         return name
@@ -120,6 +136,15 @@ def _out_slots(graph: Graph, name: str) -> list[str]:
     return list(dict.fromkeys(ss for s, ss, _, _ in graph.edges if s == name))
 
 
+def _element_slot(ctx: Context, name: str, slot: str, arriving: tuple[str, str]) -> str:
+    """The element's input slot a path reaches: the cedar slot, or for a step with a slot per
+    operand, ``operand i`` of the connection ``arriving`` (step, output slot) into it."""
+    row = ctx.row(name)
+    if row is None or not row.operand_slots:
+        return slot
+    return f"operand {ctx.operands(name, None).index(arriving)}"
+
+
 def _walk(
     ctx: Context,
     roles: dict[str, str],
@@ -137,7 +162,7 @@ def _walk(
         step = graph.steps[dst]
         role = roles[dst]
         if role == "element":
-            yield couplings, dst, dst_slot
+            yield couplings, dst, _element_slot(ctx, dst, dst_slot, (src, src_slot))
             continue
         if role == "unsupported":
             sinks.append(Route("", "", list(couplings), dst, dst_slot))
@@ -247,8 +272,9 @@ def load_cedar(
 def _read_element(ctx: Context, step: Step) -> Element:
     row = lookup(step.type)
     read = row.read_element if (row.read_element and not row.element) else row.read
+    more = {"operands": len(ctx.operands(step.name, None))} if row.operand_slots else {}
     try:
-        return read(step, ctx.path)
+        return read(step, ctx.path, **more)
     except CedarFormatError:
         raise
     except DFTError as exc:

@@ -57,9 +57,11 @@ def multiply_needs_element(ctx, step: Step) -> bool:
     return ctx.multiply_carrier(step.name, ctx.operands(step.name, None)) is None
 
 
-def read_product(step: Step, path: str) -> Product:
-    """cedar's ComponentMultiply as an element (see :func:`multiply_needs_element`)."""
-    return Product(step.name)
+def read_product(step: Step, path: str, operands: int = 0) -> Product:
+    """cedar's ComponentMultiply as an element (see :func:`multiply_needs_element`): one slot
+    per connection into its ``operands`` (the loader routes each path to the slot of the
+    connection it arrives through), so an operand fed by several paths is their sum."""
+    return Product(step.name, operands)
 
 
 def write_product(e: Product) -> dict:

@@ -75,6 +75,8 @@ class CedarStepType:
     aliases: tuple[str, ...] = ()
     written_as: str | None = None  # the cedar type written for this row's engine type
     collections: tuple[str, ...] = ()  # input slots that take several connections in cedar
+    # as an element, a slot 'operand i' per connection into cedar's 'operands' (in file order)
+    operand_slots: bool = False
 
     @property
     def short_name(self) -> str:
@@ -90,7 +92,10 @@ def _row(name: str, role: str, outputs, inputs, read, engine_type=None, write=No
 
 FIELD_OUTPUTS = ("activation", "sigmoided activation")
 MULTIPLY = dict(
-    route=c.route_multiply, as_element=p.multiply_needs_element, read_element=p.read_product
+    route=c.route_multiply,
+    as_element=p.multiply_needs_element,
+    read_element=p.read_product,
+    operand_slots=True,
 )
 
 # One row per cedar type: name, role, output slots, input slots, reader, engine type, writer.
@@ -179,7 +184,8 @@ TABLE: tuple[CedarStepType, ...] = (
          element=True, written_as="cedar.processing.steps.Convolution"),
     _row("intentio.Product", "processing", ["product"], ["operands"],
          p.read_product, Product, p.write_product, element=True,
-         written_as="cedar.processing.ComponentMultiply", collections=("operands",)),
+         written_as="cedar.processing.ComponentMultiply", collections=("operands",),
+         operand_slots=True),
 )
 # fmt: on
 # couplings without a step of their own in the table, written as the step they come from
@@ -230,13 +236,27 @@ def writer_for(obj: object) -> tuple[str, Callable[..., Any], tuple[str, ...]] |
     return None
 
 
-def input_collections(obj: object) -> tuple[str, ...]:
-    """The input slots of an engine element's cedar step that take several connections."""
+def _engine_row(obj: object) -> CedarStepType | None:
     for cls in type(obj).__mro__:
         row = _BY_ENGINE_TYPE.get(cls)
         if row is not None:
-            return row.collections
-    return ()
+            return row
+    return None
+
+
+def input_collections(obj: object) -> tuple[str, ...]:
+    """The input slots of an engine element's cedar step that take several connections."""
+    row = _engine_row(obj)
+    return row.collections if row is not None else ()
+
+
+def written_slot(obj: object, slot: str) -> str:
+    """The cedar input slot an engine element's ``slot`` is written to: a Product's numbered
+    operands are all cedar's ``operands``."""
+    row = _engine_row(obj)
+    if row is not None and row.operand_slots and slot.startswith("operand "):
+        return "operands"
+    return slot
 
 
 SUM = "cedar.processing.steps.Sum"

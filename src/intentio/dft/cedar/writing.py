@@ -13,7 +13,7 @@ from ..architecture import Architecture
 from ..element import Element
 from ..field import NeuralField
 from .format import CedarFormatError, Obj
-from .steps import SUM, input_collections, writer_for
+from .steps import SUM, input_collections, writer_for, written_slot
 from .values import Pairs, encode
 
 
@@ -84,17 +84,24 @@ class _Writer:
         self.names.add(name)
         self.steps.append((step_type, params))
 
-    def target_of(self, step: str, slot: str, summed: bool) -> str:
-        """Where a path into ``step.slot`` ends: the slot itself, or when ``summed`` (several
-        paths into a slot that takes one connection in cedar) the terms of a Sum step that
-        feeds the slot, which is what the engine does with them."""
+    def target_of(self, step: str, slot: str, cedar_slot: str, summed: bool) -> str:
+        """Where a path into ``step.slot`` ends: the cedar slot itself, or when ``summed``
+        (several paths into a slot that takes one connection in cedar, or into one operand
+        of a product) the terms of a Sum step that feeds it, which is what the engine does
+        with them."""
         if not summed:
-            return f"{step}.{slot}"
+            return f"{step}.{cedar_slot}"
         name = f"{step} [{slot}] Sum"
         if name not in self.names:
             self.add_step(SUM, {"name": name})
-            self.connections.append({"source": f"{name}.sum", "target": f"{step}.{slot}"})
+            self.connections.append({"source": f"{name}.sum", "target": f"{step}.{cedar_slot}"})
         return f"{name}.terms"
+
+
+def _operand_index(slot: str) -> int:
+    """i of a Product's slot 'operand i'; 0 for any other slot."""
+    head, _, number = slot.rpartition(" ")
+    return int(number) if head == "operand" and number.isdigit() else 0
 
 
 def save_cedar(architecture: Architecture, path: str | os.PathLike) -> Path:
@@ -123,15 +130,20 @@ def save_cedar(architecture: Architecture, path: str | os.PathLike) -> Path:
         for step, info in w.originals.items()
         for k, i in enumerate(info["inputs"])
     ]
+    # a product's operands are numbered by the order of cedar's connections into it
+    paths.sort(key=lambda path: _operand_index(path[4]))
     arriving = Counter((step, slot) for *_, step, slot, _ in paths)
     for source, read, couplings, step, slot, index in paths:
         if step in w.originals:
             collection = slot in w.originals[step].get("collections", (slot,))
+            cedar_slot = slot
         else:
             collection = slot in input_collections(architecture[step])
+            cedar_slot = written_slot(architecture[step], slot)
         end = w.chain(f"{source} -> {step} {index}", source, read, couplings)
         summed = arriving[(step, slot)] > 1 and not collection
-        w.connections.append({"source": end, "target": w.target_of(step, slot, summed)})
+        target = w.target_of(step, slot, cedar_slot, summed)
+        w.connections.append({"source": end, "target": target})
     document = {
         "meta": {"format": "1"},
         "steps": w.steps,
