@@ -210,3 +210,70 @@ def test_differences_name_what_changed(tmp_path):
     assert any("'narrow'" in d and "2.0" in d for d in found)
     assert any("missing" in d and "'salience'" in d for d in found)
     assert differences(first, first) == []
+
+
+def test_product_of_two_processed_operands_sums_each_operand_first(tmp_path):
+    """CAREN's Component Multiply 38: (a + b) * (2 c), both operands processed. cedar
+    multiplies the two operands; each operand is the sum of the paths through it."""
+    steps = [
+        gauss("a", (8,), 1.0, 2, 1.0),
+        gauss("b", (8,), 0.5, 5, 1.0),
+        gauss("c", (8,), 0.7, 4, 2.0),
+        (SUM, {"name": "a + b"}),
+        ("cedar.processing.StaticGain", {"name": "2c", "gain factor": "2"}),
+        (MULTIPLY, {"name": "product"}),
+        out("f", (8,)),
+    ]
+    wiring = [
+        ("a.Gauss input", "a + b.terms"),
+        ("b.Gauss input", "a + b.terms"),
+        ("c.Gauss input", "2c.input"),
+        ("a + b.sum", "product.operands"),
+        ("2c.output", "product.operands"),
+        ("product.product", "f.input"),
+    ]
+    first, second, _ = round_trip(cedar_file(tmp_path, steps, wiring), tmp_path)
+    a, b, c = profile(8, 1.0, 2, 1.0), profile(8, 0.5, 5, 1.0), profile(8, 0.7, 4, 2.0)
+    for arch in (first, second):
+        arch.run(steps=2)
+        np.testing.assert_allclose(arch["f"].activation, (a + b) * 2 * c, rtol=1e-12)
+    assert isinstance(first["product"], Product) and first["product"].operands == 2
+    assert differences(first, second) == []
+
+
+def test_an_element_output_through_a_group_connector_is_read_each_step(tmp_path):
+    """The kuka example: a TransferFunction's output leaves its group through a connector
+    and multiplies a Sum; through the connector it is still an element's output."""
+    sigmoid = {"type": "cedar.aux.math.LinearTransferFunction", "factor": "3", "offset": "0"}
+    group = {
+        "steps": {
+            GAUSS: gauss("y", (6,), 0.5, 2, 1.0)[1],
+            TRANSFER: {"name": "tf", "function": sigmoid},
+        },
+        "connections": [
+            {"source": "y.Gauss input", "target": "tf.input"},
+            {"source": "tf.sigmoided output", "target": "out.input"},
+        ],
+        "connectors": {"out": "false"},
+    }
+    steps = [
+        gauss("a", (6,), 1.0, 1, 1.0),
+        gauss("b", (6,), 0.5, 4, 1.0),
+        (SUM, {"name": "a + b"}),
+        (MULTIPLY, {"name": "product"}),
+        out("f", (6,)),
+    ]
+    wiring = [
+        ("a.Gauss input", "a + b.terms"),
+        ("b.Gauss input", "a + b.terms"),
+        ("a + b.sum", "product.operands"),
+        ("inner.out", "product.operands"),
+        ("product.product", "f.input"),
+    ]
+    path = cedar_file(tmp_path, steps, wiring, groups={"inner": group})
+    first, second, _ = round_trip(path, tmp_path)
+    assert not any(isinstance(e, Product) for e in first)
+    assert differences(first, second) == []
+    first.run(steps=2)
+    a, b = profile(6, 1.0, 1, 1.0), profile(6, 0.5, 4, 1.0)
+    np.testing.assert_allclose(first["f"].activation, 3 * profile(6, 0.5, 2, 1.0) * (a + b))
