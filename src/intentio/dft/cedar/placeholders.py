@@ -13,7 +13,8 @@ from .shapes import placeholder_shape
 from .steps import lookup
 
 if TYPE_CHECKING:
-    from .loading import Context, Route
+    from .context import Context
+    from .loading import Route
 
 
 def add_placeholders(
