@@ -277,3 +277,22 @@ def test_an_element_output_through_a_group_connector_is_read_each_step(tmp_path)
     first.run(steps=2)
     a, b = profile(6, 1.0, 1, 1.0), profile(6, 0.5, 4, 1.0)
     np.testing.assert_allclose(first["f"].activation, 3 * profile(6, 0.5, 2, 1.0) * (a + b))
+
+
+def test_a_product_built_in_python_round_trips(tmp_path):
+    from intentio.dft import Architecture, GaussInput, NeuralField, StaticGain
+
+    arch = Architecture(dt=1.0)
+    for name, center in (("a", 2), ("b", 5)):
+        arch.add(GaussInput(name, sizes=(8,), centers=(center,), sigmas=(1.0,)))
+    arch.add(Product("product"))
+    arch.add(NeuralField("f", sizes=(8,), tau=1.0, resting_level=0.0, input_noise_gain=0.0))
+    arch.connect("a", "product", StaticGain(2.0), slot="operands")
+    arch.connect("b", "product", StaticGain(3.0), slot="operands")
+    arch.connect("product", "f")
+    again = load_cedar(save_cedar(arch, tmp_path / "product.json"))
+    assert again["product"].operands == 0
+    assert differences(arch, again) == []
+    again.run(steps=2)
+    a, b = profile(8, 1.0, 2, 1.0), profile(8, 1.0, 5, 1.0)
+    np.testing.assert_allclose(again["f"].activation, 6 * a * b, rtol=1e-12)

@@ -151,18 +151,38 @@ def load_cedar(
                 routes.append(Route(name, slot, couplings, target, target_slot))
             for sink in found:
                 sinks.append(Route(name, slot, sink.couplings, sink.target, sink.slot))
+    operands = _operand_counts(ctx, roles, routes)
     for name, role in roles.items():
         if role == "element" and lookup(graph.steps[name].type) is not None:
-            arch.add(_read_element(ctx, graph.steps[name]))
+            arch.add(_read_element(ctx, graph.steps[name], operands.get(name)))
     element_of = add_placeholders(arch, ctx, roles, routes, sinks)
     _connect(arch, ctx, routes, element_of)
     return arch
 
 
-def _read_element(ctx: Context, step: Step) -> Element:
+def _operand_counts(ctx: Context, roles: dict[str, str], routes: list[Route]) -> dict[str, int]:
+    """For each element with a slot per operand, how many numbered slots it needs: one per
+    cedar operand when some operand is reached by several paths (their sum), else 0 (the
+    single slot 'operands', each path one factor; the routes are renamed to it)."""
+    counts = {}
+    for name, role in roles.items():
+        row = ctx.row(name) if role == "element" else None
+        if row is None or not row.operand_slots:
+            continue
+        into = [r for r in routes if r.target == name]
+        if len(into) == len({r.slot for r in into}):
+            for r in into:
+                r.slot = "operands"
+            counts[name] = 0
+        else:
+            counts[name] = len(ctx.operands(name, None))
+    return counts
+
+
+def _read_element(ctx: Context, step: Step, operands: int | None = None) -> Element:
     row = lookup(step.type)
     read = row.read_element if (row.read_element and not row.element) else row.read
-    more = {"operands": len(ctx.operands(step.name, None))} if row.operand_slots else {}
+    more = {"operands": operands or 0} if row.operand_slots else {}
     try:
         return read(step, ctx.path, **more)
     except CedarFormatError:
