@@ -12,7 +12,8 @@ multi-operand steps. Steps not in the table are refused in one :class:`Unsupport
 that lists them all, or, with ``unknown="external"``, replaced by an
 :class:`~intentio.dft.ExternalInput` per output slot in use, sized from the step's parameters
 or its consumers (see ``architecture.metadata["placeholders"]``), and written back unchanged by
-``save_cedar``.
+``save_cedar``. ``compare.differences(a, b)`` names what a save and a second load changed
+(nothing, for every file of the public corpus that loads: ``benchmarks/cedar_corpus.py``).
 """
 
 from .format import CedarFormatError, UnsupportedStepError
