@@ -196,3 +196,56 @@ def test_switching_backend_between_runs_keeps_the_state():
     reference = demo_architecture(2)
     reference.run(steps=300)
     assert_same(reference, switched)
+
+
+def stacked_architecture(backend: str, seed: int = 0) -> Architecture:
+    """3-D fields whose kernels act on the last two (index memory) or the last dimension only
+    (scene memory), fixed-kernel convolution couplings with gains between them, and a 1-D
+    convolution coupling: all run inside the interpreter."""
+    arch = Architecture(dt=5.0, seed=seed, backend=backend)
+    slices = arch.add(
+        NeuralField(
+            "slices",
+            sizes=(4, 30, 25),
+            tau=40.0,
+            input_noise_gain=0.2,
+            lateral_kernels=[
+                GaussKernel(3.0, sigmas=(0.0, 2.0, 2.0)),
+                GaussKernel(-1.0, sigmas=(0.0, 5.0, 4.0)),
+            ],
+        )
+    )
+    hues = arch.add(
+        NeuralField(
+            "hues",
+            sizes=(6, 5, 12),
+            tau=30.0,
+            input_noise_gain=0.2,
+            border=("zero", "zero", "cyclic"),
+            lateral_kernels=[GaussKernel(2.0, sigmas=(0.0, 0.0, 1.0))],
+        )
+    )
+    line = arch.add(NeuralField("line", sizes=(15,), tau=20.0))
+    camera = arch.add(ExternalInput("camera", sizes=(4, 30, 25)))
+    value = np.random.default_rng(2).uniform(0, 3, (4, 30, 25))
+    value[1, 10:16, 8:14] = 8.0  # one supra-threshold patch
+    camera.value = value
+    arch.connect(camera, slices, Convolution(GaussKernel(1.0, sigmas=(0.0, 1.5, 1.5))),
+                 StaticGain(0.8), StaticGain(1.5))  # fmt: skip
+    arch.connect(slices, slices, Convolution(GaussKernel(1.0, sigmas=(0.0, 0.0, 2.0))))
+    arch.connect(slices, hues, Projection((None, None, None), (), "max"), StaticGain(6.0))
+    arch.connect(hues, hues, Convolution(GaussKernel(-2.0, sigmas=(0.0, 0.0, 1.5)),
+                                         border=("zero", "zero", "cyclic")))  # fmt: skip
+    arch.connect(
+        arch.add(GaussInput("cue", sizes=(15,), amplitude=6.0, centers=(5,), sigmas=(2,))), line
+    )
+    arch.connect(line, line, Convolution(GaussKernel(2.0, sigmas=(1.5,))), StaticGain(0.5))
+    return arch
+
+
+def test_stacked_laterals_and_convolution_couplings_run_in_the_interpreter():
+    reference, fast = run_both(stacked_architecture, 300)
+    assert_same(reference, fast, tolerance=1e-12)
+    assert not fast._stepper.numpy_laterals and not fast._stepper.numpy_closures
+    assert not fast._stepper.per_step  # many steps per interpreter call
+    assert reference["slices"].output.max() > 0.5  # the dynamics did something

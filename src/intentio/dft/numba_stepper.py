@@ -17,9 +17,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .convolution import ConvolutionOperator
+from .convolution import ConvolutionOperator, normalise_borders
 from .couplings import (
     ComponentMultiply,
+    Convolution,
     Flip,
     Projection,
     StaticGain,
@@ -48,6 +49,42 @@ INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
 BLOCK = 64  # steps whose noise is drawn at once
 
 
+def stacked_form(operator: ConvolutionOperator, count: int):
+    """``(fields, rows, cols, [(left band | None, right band)])`` when a separable operator on
+    a stack of ``count`` arrays acts on the last two (or one) dimensions only (every kernel has
+    sigma 0 along the leading ones): a stack of 2-D or 1-D convolutions; else None."""
+    if operator.method != "separable":
+        return None
+    shape = operator.shape
+    if any(b is not None for bands in operator._bands for b in bands[: len(shape) - 2]):
+        return None
+    fields = count * int(np.prod(shape[:-2]))
+    rows = shape[-2] if len(shape) >= 2 else 1
+    bands = [(bands[-2] if len(shape) >= 2 else None, bands[-1]) for bands in operator._bands]
+    return fields, rows, shape[-1], bands
+
+
+def interpreted_convolution(c) -> tuple[ConvolutionOperator, float] | None:
+    """(operator, gain) for a connection made of one fixed-kernel :class:`Convolution` and
+    gains that the interpreter can run (scalar, dense or stacked separable); else None."""
+    first, *rest = c.couplings or (None,)
+    if not isinstance(first, Convolution) or not all(isinstance(g, StaticGain) for g in rest):
+        return None
+    if c.slot != "input" or isinstance(c.target, Processing) or c.target.shape != c.source.shape:
+        return None
+    if _is_constant(c):  # summed once into the constant inputs
+        return None
+    shape = tuple(c.source.shape)
+    if not shape:
+        return None
+    borders = normalise_borders(first.border, len(shape), "Convolution")
+    operator = ConvolutionOperator(shape, first.kernels, borders, first.method,
+                                   owner="Convolution coupling")  # fmt: skip
+    if operator.method not in ("scalar", "dense") and stacked_form(operator, 1) is None:
+        return None
+    return operator, math.prod(g.gain for g in rest)
+
+
 def numba_available() -> bool:
     """True when numba can be imported."""
     try:
@@ -74,10 +111,14 @@ class NumbaStepper:
         self.groups = list(by_key.values())
         connections = architecture.connections
         self.processing_steps = processing_order(architecture)
+        self.convolution_links = {
+            c: link for c in connections if (link := interpreted_convolution(c)) is not None
+        }
         numpy_chains = [
             c
             for c in connections
             if not isinstance(c.target, Processing)
+            and c not in self.convolution_links
             and any(not isinstance(k, INTERPRETED) for k in c.couplings)
         ]
         needs_ext = {c.target.name for c in numpy_chains}
@@ -115,11 +156,11 @@ class NumbaStepper:
                     first.convolution,
                     owner=f"field '{first.name}'",
                 )
-            # the interpreter runs scalar, dense (1-D) and separable 2-D laterals with BLAS;
-            # FFT-sized and 3-D ones stay numpy code between interpreter calls
+            # the interpreter runs scalar, dense (1-D) and separable laterals that act on at
+            # most two dimensions (stacks of 2-D or 1-D convolutions) with BLAS; FFT-sized
+            # and fully 3-D ones stay numpy code between interpreter calls
             big = operator is not None and not (
-                operator.method in ("scalar", "dense")
-                or (operator.method == "separable" and len(first.sizes) == 2)
+                operator.method in ("scalar", "dense") or stacked_form(operator, count) is not None
             )
             ext_block = None
             if big or any(f.name in needs_ext for f in fields):
@@ -225,25 +266,14 @@ class NumbaStepper:
                     p.matrix(matrix),
                     scratch,
                 )
-            else:  # separable 2-D
-                rows, cols = b.fields[0].sizes
-                scratch = p.alloc(2 * b.size)
-                for left, right in op_._bands:
-                    p.op(
-                        k.SEPARABLE2D,
-                        b.inp,
-                        b.f,
-                        len(b.fields),
-                        rows,
-                        cols,
-                        p.matrix(left),
-                        p.matrix(right),
-                        scratch,
-                    )
+            else:  # separable, acting on the last one or two dimensions
+                self._program_stacked(stacked_form(op_, len(b.fields)), b.inp, b.f, 1.0)
         self.numpy_plans = []
         chains = []
         for c in connections:
             if (_is_constant(c) and c.slot == "input") or isinstance(c.target, Processing):
+                continue
+            if c in self.convolution_links:
                 continue
             if c in numpy_chains:
                 self.numpy_plans.append(c)
@@ -257,6 +287,18 @@ class NumbaStepper:
             p.op(k.SPARSE, 0, 0, len(scalar_links), p.index(pairs), p.matrix(gains))
         for c in chains:
             self.program_chain(c)
+        for c, (operator, gain) in self.convolution_links.items():
+            table = self.u if c.read == "activation" else self.f
+            target, source = self.inp[c.target.name][0], table[c.source.name][0]
+            if operator.method == "scalar":
+                size = int(np.prod(operator.shape))
+                p.op(k.SCALE_ADD, target, source, size, floats=(operator.scale * gain,))
+            elif operator.method == "dense":
+                n = operator.shape[0]
+                matrix = p.matrix(operator.matrix_t * gain)
+                p.op(k.MATMUL_ADD, target, source, 1, n, n, matrix, p.alloc(n))
+            else:
+                self._program_stacked(stacked_form(operator, 1), target, source, gain)
         for f, _, _ in lateral_ops:
             if f.global_inhibition and f.name not in folded_global:
                 p.op(
@@ -364,6 +406,21 @@ class NumbaStepper:
         for value in self._constants.get(name, []):
             total += value
         return total.ravel()
+
+    def _program_stacked(self, form, target: int, source: int, gain: float) -> None:
+        """``target += gain * K source`` for a :func:`stacked_form` of a separable operator:
+        per kernel, one 2-D op (left and right band) or one matmul (right band only)."""
+        p, k = self.p, self.p.k
+        fields, rows, cols, bands = form
+        for left, right in bands:
+            right = p.matrix(right * gain)
+            if left is None:  # a stack of 1-D convolutions along the last axis
+                n = fields * rows
+                p.op(k.MATMUL_ADD, target, source, n, cols, cols, right, p.alloc(n * cols))
+            else:
+                scratch = p.alloc(2 * rows * cols)
+                p.op(k.SEPARABLE2D, target, source, fields, rows, cols, p.matrix(left), right,
+                     scratch)  # fmt: skip
 
     def _scalar_link(self, c) -> tuple[int, int, float] | None:
         """(target, source, gain) for a node-to-node connection made of gains only."""
