@@ -253,23 +253,39 @@ class Agent:
         self._previous_body = None
         self.rest = tuple(float(v) for v in world.observe(images=False).ee_position)
         self.observation = None
+        self.features = None
+        self._seen_at: float | None = None  # simulated time of the last camera image (ms)
         self.timing = {"engine": 0.0, "render": 0.0, "encode": 0.0, "physics": 0.0}
 
+    def _vision_due(self) -> bool:
+        if self._seen_at is None:
+            return True
+        return self.arch.time - self._seen_at >= self.params.vision_period - 1e-9
+
     def sense(self) -> None:
-        """Observation -> every sensor input of the architecture."""
+        """Observation -> every sensor input of the architecture. The camera image is taken
+        and encoded every ``vision_period``; between images the retinal features are held
+        while the body and the camera angles (gaze, camera speed) are sensed every tick."""
         import time
+        from dataclasses import replace
 
         from .io.vacancy import vacancy_evidence
         from .motor.interface import encode_body
 
         t0 = time.perf_counter()
-        obs = self.world.observe()
+        fresh = self._vision_due()
+        obs = self.world.observe(images=fresh)
         t1 = time.perf_counter()
-        features = self._encode(obs)
+        if fresh:
+            features = self._encode(obs)
+            self._seen_at = self.arch.time
+            self.arch[self.network.vacancy].value = vacancy_evidence(
+                features.table_xy, features.saliency, self.grid
+            )
+        else:  # the last picture, the body as it is now
+            features = self.features
+            obs = replace(obs, rgb=self.observation.rgb, depth=self.observation.depth)
         self.interface.sense(features, obs)
-        self.arch[self.network.vacancy].value = vacancy_evidence(
-            features.table_xy, features.saliency, self.grid
-        )
         net, p = self.network, self.params
         values = encode_body(
             self.grid, p.motor, obs.ee_position, obs.gripper_opening, obs.holding,

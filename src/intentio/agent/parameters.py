@@ -786,6 +786,10 @@ class AgentParameters:
 
     dt: float = 5.0  # ms; tau >= 20 ms everywhere
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
+    # ms between camera images (a multiple of control_period): rendering and the vision front
+    # end cost ~2/3 of a control period's wall time at 50 Hz; between images the retinal
+    # inputs are held and the body and camera angles are still sensed every period
+    vision_period: float = 20.0
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
@@ -810,3 +814,15 @@ class AgentParameters:
     # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
     # were never looked at again and the search failed) ...
     recall_gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name, value, unit in (
+            ("control_period", self.control_period, self.dt),
+            ("vision_period", self.vision_period, self.control_period),
+        ):
+            ratio = value / unit
+            if not (value > 0 and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
+                raise ValueError(
+                    f"AgentParameters: {name} ({value} ms) must be a positive whole multiple "
+                    f"of {'dt' if name == 'control_period' else 'control_period'} ({unit} ms)"
+                )
