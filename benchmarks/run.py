@@ -1,42 +1,63 @@
 """Real-time factor of the closed-loop Figure-1 run and where the wall time goes.
 
-    python benchmarks/run.py [--seeds 0 1 ...] [--max-time 200]
+    python benchmarks/run.py [--seeds 1 ...] [--max-time 200] [--vision-period 40]
+                             [--camera 256 192] [--dt 5]
 
-Prints one row per seed (outcome, order, simulated s, wall s, real-time factor) and the split
-of wall time: engine (``arch.run``), render (``World.observe``), encode (vision front end and
-sensor encodings), physics (commands + ``World.step``), rest (probes, read-outs, recording).
+Prints one row per seed (outcome, order, simulated s, wall s, real-time factor, CPU-time
+real-time factor) and, per simulated second, the wall time of each part: engine
+(``arch.run``), render (``World.observe``), encode (vision front end and sensor encodings),
+physics (commands + ``World.step``), rest (probes, read-outs, recording). The load average
+is printed with every row: on a shared machine the wall numbers grow with it, the CPU-time
+factor (process time, all threads) much less.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import time
+from dataclasses import replace
 from pathlib import Path
 
-from intentio.agent.run import run_plan
+from intentio.agent.parameters import AgentParameters
+from intentio.agent.run import CAMERA_SIZE, run_plan
 
 ROOT = Path(__file__).resolve().parents[1]
+PARTS = ("engine", "render", "encode", "physics", "rest")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1])
     parser.add_argument("--max-time", type=float, default=200.0)
+    defaults = AgentParameters()
+    parser.add_argument("--vision-period", type=float, default=defaults.vision_period)
+    parser.add_argument("--dt", type=float, default=defaults.dt)
+    parser.add_argument("--camera", type=int, nargs=2, default=list(CAMERA_SIZE))
     args = parser.parse_args()
+    params = replace(defaults, vision_period=args.vision_period, dt=args.dt)
     plan, scene = ROOT / "examples/fig1/plan.yaml", ROOT / "examples/fig1/scene.yaml"
-    print(f"{'seed':>4} {'ok':>3} {'order':<12} {'sim s':>6} {'wall s':>7} {'RTF':>5}  "
-          "engine render encode physics rest (% of wall)")  # fmt: skip
+    camera = f"{args.camera[0]}x{args.camera[1]}"
+    print(f"Figure-1 run, dt {params.dt} ms, control period {params.control_period} ms, "
+          f"vision every {params.vision_period} ms, camera {camera}")  # fmt: skip
+    print()
+    print("| seed | ok | order | sim s | wall s | RTF | CPU RTF | load | "
+          + " | ".join(f"{k} s/sim s" for k in PARTS) + " |")  # fmt: skip
+    print("|" + "---:|" * (8 + len(PARTS)))
     for seed in args.seeds:
-        r = run_plan(plan, scene, seed=seed, max_time_s=args.max_time)
-        t = r.timing_s
-        share = "  ".join(
-            f"{100 * t.get(k, 0.0) / r.wall_time_s:5.1f}"
-            for k in ("engine", "render", "encode", "physics", "rest")
-        )
-        print(f"{seed:>4} {'yes' if r.success else 'no':>3} {'-'.join(r.order):<12} "
-              f"{r.sim_time_ms / 1000:6.1f} {r.wall_time_s:7.1f} {r.real_time_factor:5.2f}  "
-              f"{share}  [{r.backend}]", flush=True)  # fmt: skip
+        load0 = os.getloadavg()[0]
+        cpu0 = time.process_time()
+        r = run_plan(plan, scene, seed=seed, max_time_s=args.max_time, params=params,
+                     camera_size=tuple(args.camera))  # fmt: skip
+        cpu = time.process_time() - cpu0
+        load = (load0 + os.getloadavg()[0]) / 2
+        sim = r.sim_time_ms / 1000.0
+        per_second = " | ".join(f"{r.timing_s.get(k, 0.0) / sim:.3f}" for k in PARTS)
+        print(f"| {seed} | {'yes' if r.success else 'no'} | {'-'.join(r.order) or '-'} | "
+              f"{sim:.1f} | {r.wall_time_s:.1f} | {r.real_time_factor:.2f} | {sim / cpu:.2f} | "
+              f"{load:.1f} | {per_second} |", flush=True)  # fmt: skip
         if r.stall is not None:
-            print(f"     stall: {r.stall.message}")
+            print(f"|   stall: {r.stall.message} |")
 
 
 if __name__ == "__main__":

@@ -787,9 +787,10 @@ class AgentParameters:
     dt: float = 5.0  # ms; tau >= 20 ms everywhere
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
     # ms between camera images (a multiple of control_period): rendering and the vision front
-    # end cost ~2/3 of a control period's wall time at 50 Hz; between images the retinal
-    # inputs are held and the body and camera angles are still sensed every period
-    vision_period: float = 20.0
+    # end cost ~half of a control period's wall time at 50 Hz; between images the retinal
+    # inputs are held and the body and camera angles are still sensed every period. 25 Hz:
+    # Figure 1 seed 1 still succeeds (A1 A2 A3 A4, 39.3 s), the run is ~1.3x faster
+    vision_period: float = 40.0
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
