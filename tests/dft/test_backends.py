@@ -240,12 +240,28 @@ def stacked_architecture(backend: str, seed: int = 0) -> Architecture:
         arch.add(GaussInput("cue", sizes=(15,), amplitude=6.0, centers=(5,), sigmas=(2,))), line
     )
     arch.connect(line, line, Convolution(GaussKernel(2.0, sigmas=(1.5,))), StaticGain(0.5))
+    # reductions over a block of neighbouring axes, and broadcasts along new axes
+    totals = arch.add(NeuralField("totals", sizes=(4,), tau=20.0, input_noise_gain=0.1))
+    arch.connect(slices, totals, Projection((0, None, None), (4,), "sum"), StaticGain(0.2))
+    arch.connect(totals, slices, Projection((0,), (4, 30, 25)), StaticGain(-0.5))
+    plane = arch.add(NeuralField("plane", sizes=(30, 25), tau=20.0, input_noise_gain=0.3))
+    arch.connect(camera, plane, Projection((None, 0, 1), (30, 25), "max"))
+    arch.connect(plane, slices, Projection((1, 2), (4, 30, 25)), StaticGain(0.5))
+    hue_line = arch.add(NeuralField("hue_line", sizes=(12,), tau=20.0))
+    arch.connect(hues, hue_line, Projection((None, None, 0), (12,), "mean"), StaticGain(3.0))
+    arch.connect(hue_line, hues, Projection((2,), (6, 5, 12)), StaticGain(0.3))
     return arch
 
 
 def test_stacked_laterals_and_convolution_couplings_run_in_the_interpreter():
+    from intentio.dft import numba_kernels
+
     reference, fast = run_both(stacked_architecture, 300)
     assert_same(reference, fast, tolerance=1e-12)
     assert not fast._stepper.numpy_laterals and not fast._stepper.numpy_closures
     assert not fast._stepper.per_step  # many steps per interpreter call
     assert reference["slices"].output.max() > 0.5  # the dynamics did something
+    assert reference["totals"].output.max() > 0.5 and reference["plane"].output.max() > 0.5
+    kinds = set(fast._stepper.ops[:, 0])
+    assert {numba_kernels.BROADCAST, numba_kernels.REDUCE_AXIS} <= kinds
+    assert numba_kernels.SCATTER not in kinds and numba_kernels.GATHER not in kinds

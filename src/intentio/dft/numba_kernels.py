@@ -36,6 +36,7 @@ REDUCE_ALL = 17
 MATMUL_ADD = 18
 SEPARABLE2D = 19
 REDUCE_AXIS = 20
+BROADCAST = 21
 ABS_SIGMOID, EXP_SIGMOID, HEAVISIDE, SEMILINEAR, LINEAR = 0, 1, 2, 3, 4
 SUM, MAX, MIN, MEAN = 0, 1, 2, 3
 WIDTH = 10  # integer operands per op (opcode included)
@@ -271,6 +272,21 @@ def run_program(M, ops, fops, idx, mats, noise, steps, time_base, first_step, dt
                     flat = M[t + size : t + 2 * size]
                     for i in range(size):
                         d[i] += flat[i]
+            elif op == BROADCAST:  # M[a] (outer x mid x inner) = M[b] (outer x inner) along mid
+                outer, mid, inner = ops[k, 4], ops[k, 5], ops[k, 6]
+                for o in range(outer):
+                    if inner == 1:
+                        v = M[b + o]
+                        row = M[a + o * mid : a + (o + 1) * mid]
+                        for m in range(mid):
+                            row[m] = v
+                        continue
+                    s = M[b + o * inner : b + (o + 1) * inner]
+                    for m in range(mid):
+                        start = a + (o * mid + m) * inner
+                        row = M[start : start + inner]
+                        for i in range(inner):
+                            row[i] = s[i]
             elif op == REDUCE_AXIS:  # M[a] (outer x inner) = reduce over mid of M[b]
                 outer, mid, inner, mode = ops[k, 4], ops[k, 5], ops[k, 6], ops[k, 7]
                 if inner == 1:  # the last axis: reduce contiguous rows

@@ -525,13 +525,14 @@ class NumbaStepper:
         kept = [i for i, m in enumerate(mapping) if m is not None]
         reduced_shape = tuple(shape[i] for i in kept)
         source = offset
-        if len(dropped) == 1 and identity_order(mapping) and reduced_shape == tuple(out_shape):
-            axis = dropped[0]
-            outer, inner = int(np.prod(shape[:axis])), int(np.prod(shape[axis + 1 :]))
+        contiguous = dropped == list(range(dropped[0], dropped[-1] + 1)) if dropped else False
+        if contiguous and identity_order(mapping) and reduced_shape == tuple(out_shape):
+            # one block of neighbouring axes reduced: summed in the same order as SCATTER
+            first, last = dropped[0], dropped[-1]
+            outer, inner = int(np.prod(shape[:first])), int(np.prod(shape[last + 1 :]))
+            mid = int(np.prod(shape[first : last + 1]))
             mode = {"sum": k.SUM, "max": k.MAX, "min": k.MIN, "mean": k.MEAN}[proj.compression]
-            p.op(
-                k.REDUCE_AXIS, out, offset, int(np.prod(out_shape)), outer, shape[axis], inner, mode
-            )
+            p.op(k.REDUCE_AXIS, out, offset, int(np.prod(out_shape)), outer, mid, inner, mode)
             return out
         if dropped:
             coords = np.indices(shape).reshape(len(shape), -1)
@@ -553,6 +554,20 @@ class NumbaStepper:
             if reduced == out:
                 return out
             source = reduced
+        # a block of neighbouring new axes, the kept ones in order: a repeating copy
+        targets = [mapping[i] for i in kept]
+        new_axes = [d for d in range(len(out_shape)) if d not in targets]
+        if (
+            new_axes
+            and targets == sorted(targets)
+            and new_axes == list(range(new_axes[0], new_axes[-1] + 1))
+            and tuple(out_shape[d] for d in targets) == reduced_shape
+        ):
+            first, last = new_axes[0], new_axes[-1]
+            outer, inner = int(np.prod(out_shape[:first])), int(np.prod(out_shape[last + 1 :]))
+            mid = int(np.prod(out_shape[first : last + 1]))
+            p.op(k.BROADCAST, out, source, int(np.prod(out_shape)), outer, mid, inner)
+            return out
         # gather: each output element reads the reduced element its kept coordinates name
         out_coords = np.indices(out_shape).reshape(len(out_shape), -1)
         if kept:
