@@ -50,25 +50,26 @@ def test_agent_without_a_plan_stays_at_rest():
     assert _supra(net) == []
 
 
+_FIG1_RUNS: dict[int, tuple[object, list[dict]]] = {}
+
+
 def _fig1_events(seed: int, tmp_path: Path) -> tuple[object, list[dict]]:
+    """One Figure-1 run per seed per test session (two tests read each)."""
     from intentio.agent.events import read_events
     from intentio.agent.run import run_plan, write_minimal_report
 
-    result = run_plan(PLAN, SCENE, seed=seed, max_time_s=200.0)
-    out = write_minimal_report(result, tmp_path / f"seed{seed}")
-    return result, read_events(out / "events.jsonl")
+    if seed not in _FIG1_RUNS:
+        result = run_plan(PLAN, SCENE, seed=seed, max_time_s=200.0)
+        out = write_minimal_report(result, tmp_path / f"seed{seed}")
+        _FIG1_RUNS[seed] = (result, read_events(out / "events.jsonl"))
+    return _FIG1_RUNS[seed]
 
 
-A3_FIRST_GRASP = pytest.mark.xfail(
-    reason="known defect (issue 10): with this seed A3 comes first and A4 searches O2 as the "
-    "anchor of 'right of O2' (fixed); A1's donut is then located between it and the blue cube "
-    "beside it, the reach pushes the cube off the table and the donut lands 5 cm off the plate",
-    strict=False,
-)
+FIG1_SEEDS = (1, 0)  # with these seeds the dynamics select A1 first, and A3 first
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [1, pytest.param(0, marks=A3_FIRST_GRASP)])
+@pytest.mark.parametrize("seed", FIG1_SEEDS)
 def test_figure_1_plan_succeeds(seed, tmp_path):
     result, events = _fig1_events(seed, tmp_path)
     assert result.success, (result.order, result.stall)
@@ -85,7 +86,22 @@ def test_figure_1_plan_succeeds(seed, tmp_path):
     for action in plan.actions:  # each selected once at least, and nothing active at the end
         on = [e["event"] for e in events if e.get("name") == action and "selected" in e["event"]]
         assert on and on.count("action_selected") == on.count("action_deselected"), (action, on)
-    assert result.actions["A1"].start_ms is not None
+
+
+@pytest.mark.slow
+def test_figure_1_both_branch_orders_occur_and_an_unknown_anchor_is_searched(tmp_path):
+    firsts = {seed: _fig1_events(seed, tmp_path)[0].order[:1] for seed in FIG1_SEEDS}
+    assert sorted(sum(firsts.values(), [])) == ["A1", "A3"], firsts
+    a3_first = next(seed for seed, first in firsts.items() if first == ["A3"])
+    result, events = _fig1_events(a3_first, tmp_path)
+    # A4's "right of O2" comes before any action searched O2: O2 is searched then, as anchor
+    a4 = result.actions["A4"]
+    during = [
+        e["name"]
+        for e in events
+        if e["event"] == "object_searched" and a4.start_ms <= e["time_ms"] <= a4.end_ms
+    ]
+    assert during[:3] == ["O6", "right_of:O2", "O2"], during  # fmt: skip
 
 
 @pytest.mark.slow
