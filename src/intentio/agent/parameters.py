@@ -687,6 +687,9 @@ class PerceptionParameters:
     # relative mass ** 2: a neighbour with 60 % of the fixated object's mass gets 0.36, below
     # the write's AND (-5 + 2 + 2 + 2 x 0.36 < 0)
     place_contrast: float = 2.0
+    # FVF output summed over the samples of the smallest attended object (a banana seen end on
+    # covers ~10 fovea samples); the tails of an FVF at rest sum to ~1 over the whole fovea
+    place_min_mass: float = 8.0
     # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
     # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
     feature_gain: float = 0.6

@@ -119,12 +119,13 @@ class PerceptionInterface:
         inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
         flat = np.ravel_multi_index((r[inside], c[inside]), self.grid.shape)
         mass = np.bincount(flat, weights[keep][inside], minlength=self.grid.rows * self.grid.cols)
-        top = mass.max(initial=0.0)
-        if top <= 0:
-            return np.zeros(self.grid.shape)
+        # relative to the largest object's mass, but never to less than a small object's
+        # foreground: the sigmoid's tails alone (nothing attended) must not make a place
+        top = max(mass.max(initial=0.0), self.params.place_min_mass)
         relative = (mass / top) ** self.params.place_contrast
         spot = gaussian_filter(relative.reshape(self.grid.shape), self.params.place_sigma)
-        return spot / spot.max()
+        peak = spot.max()
+        return spot * (relative.max() / peak) if peak > 0 else spot
 
     def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
         """Population code over height samples, weighted by saliency (objects, not table)."""
