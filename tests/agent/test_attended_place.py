@@ -1,5 +1,5 @@
-"""The attended place: index memory's write location is the fixated object's footprint centre,
-not a point between it and a neighbour the attentional foreground spills onto."""
+"""The attended place: index memory's write location stays on the fixated object when the
+attentional foreground spills onto a neighbour that touches it in the image."""
 
 from __future__ import annotations
 
@@ -10,6 +10,8 @@ from intentio.agent.perception import PerceptionInterface, build_perception
 from intentio.agent.table_grid import TableGrid
 from intentio.dft import Architecture
 
+DONUT, CUBE = (0.12, 0.14), (0.03, 0.18)
+
 
 def _interface() -> PerceptionInterface:
     arch = Architecture(dt=5.0, seed=0, backend="numpy")
@@ -17,25 +19,37 @@ def _interface() -> PerceptionInterface:
     return PerceptionInterface(arch, build_perception(arch, grid, PerceptionParameters()))
 
 
-def test_place_is_the_heavier_objects_footprint_centre():
-    io = _interface()
-    fvf = np.zeros((6, 8))
-    xy = np.full((6, 8, 2), np.nan)
-    fvf[:, :5], xy[:, :5] = 1.0, (0.12, 0.14)  # 30 samples on the fixated donut
-    fvf[:, 5:], xy[:, 5:] = 1.0, (0.03, 0.18)  # 18 on the cube beside it in the image
-    place = io.place_of(fvf, xy)
-    grid = io.grid
-    r, c = np.unravel_index(np.argmax(place), place.shape)
-    x, y = grid.to_metres(r, c)
-    assert abs(x - 0.12) <= 0.0051 and abs(y - 0.14) <= 0.0051  # the donut, within half a cell
-    rc, cc = (int(round(v)) for v in grid.to_samples(0.03, 0.18))
-    assert place.max() == 1.0 and place[rc, cc] < 0.4  # the cube: below index memory's write AND
-    midpoint = [int(round(v)) for v in grid.to_samples(0.075, 0.16)]
-    assert place[midpoint[0], midpoint[1]] < 0.05  # nothing between the two
+def _fovea(donut_samples: int):
+    """An 8 x 8 fovea: the donut's samples, then the cube's, each seen at its own place."""
+    fvf = np.ones((8, 8))
+    table_xy = np.zeros((8, 8, 2))
+    object_xy = np.zeros((8, 8, 2))
+    flat_t, flat_o = table_xy.reshape(-1, 2), object_xy.reshape(-1, 2)
+    rng = np.random.default_rng(0)
+    for k in range(64):
+        centre = DONUT if k < donut_samples else CUBE
+        flat_o[k] = centre
+        flat_t[k] = np.asarray(centre) + rng.uniform(-0.015, 0.015, 2)
+    return fvf, table_xy, object_xy, np.ones((8, 8), bool)
 
 
-def test_no_attention_no_place():
+def _value_near(io, place, xy):
+    r, c = (int(round(v)) for v in io.grid.to_samples(*xy))
+    return place[r - 2 : r + 3, c - 2 : c + 3].max()
+
+
+def test_the_neighbour_gets_only_its_smaller_share_below_the_write_and():
     io = _interface()
-    xy = np.full((6, 8, 2), 0.1)
-    assert not io.place_of(np.zeros((6, 8)), xy).any()
-    assert not io.place_of(np.ones((6, 8)), np.full((6, 8, 2), np.nan)).any()  # off the table
+    fvf, table_xy, object_xy, covered = _fovea(donut_samples=40)  # cube: 24 of 64, 60 %
+    place = io.place_of(fvf, table_xy, object_xy, covered)
+    assert _value_near(io, place, DONUT) == 1.0
+    assert _value_near(io, place, CUBE) < 0.5  # -5 + 2 + 2 + 2 x share < 0: no write there
+    plain = io.to_table(fvf, table_xy)  # the attended location, without shares
+    assert _value_near(io, plain, CUBE) == 1.0
+
+
+def test_the_fvf_at_rest_weighs_nothing():
+    io = _interface()
+    fvf, table_xy, object_xy, covered = _fovea(donut_samples=40)
+    rest = np.full_like(fvf, 0.001)  # the sigmoid's tails
+    assert io.place_of(rest, table_xy, object_xy, covered).max() < 0.01

@@ -678,18 +678,15 @@ class PerceptionParameters:
     fvf_excitation: float = 4.0
     fvf_sigma: float = 2.0
     fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
-    # the attended *place* (index memory's write location): the FVF's mass collected at the
-    # footprint centre of the object each retinal sample shows, relative to the largest, then
-    # blurred to an object-sized spot (samples of the 1 cm table grid). Where the FVF spills
-    # onto a neighbour that touches the fixated object in the image, the neighbour gets only
-    # its smaller share (below the write's AND), not a place between the two
-    place_sigma: float = 1.5
-    # relative mass ** 2: a neighbour with 60 % of the fixated object's mass gets 0.36, below
-    # the write's AND (-5 + 2 + 2 + 2 x 0.36 < 0)
+    # the attended *place* (index memory's write location): the FVF on the table as the
+    # attended location, but each object's samples weighted by its share of the FVF, (mass /
+    # the largest object's mass) ** 2: where the FVF spills onto a neighbour that touches the
+    # fixated object in the image, a neighbour with 60 % of its mass gets 0.36, below the
+    # write's AND (-5 + 2 + 2 + 2 x 0.36 < 0), and the place stays on the fixated object
     place_contrast: float = 2.0
-    # FVF output summed over the samples of the smallest attended object (a banana seen end on
-    # covers ~10 fovea samples); the tails of an FVF at rest sum to ~1 over the whole fovea
-    place_min_mass: float = 8.0
+    # shares are relative to at least this mass (FVF output summed over ~3 samples, less than
+    # any object's foreground): the sigmoid's tails alone, at rest, weigh nothing
+    place_min_mass: float = 3.0
     # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
     # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
     feature_gain: float = 0.6

@@ -29,7 +29,7 @@ import math
 from typing import Protocol
 
 import numpy as np
-from scipy.ndimage import gaussian_filter, grey_closing
+from scipy.ndimage import grey_closing
 
 from intentio.dft import Architecture
 from intentio.world.assets import CAMERA_MAST
@@ -106,26 +106,23 @@ class PerceptionInterface:
         np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
         return grey_closing(out, size=(3, 3), mode="constant")
 
-    def place_of(self, values: np.ndarray, object_xy: np.ndarray) -> np.ndarray:
-        """Per table cell the mass of ``values`` at the objects' footprint centres, relative to
-        the largest and sharpened, blurred to an object-sized spot (peak 1; all 0 when nothing
-        is held)."""
-        xy = np.asarray(object_xy, float).reshape(-1, 2)
-        weights = np.asarray(values, float).ravel()
-        rows, cols = self.grid.to_samples(xy[:, 0], xy[:, 1])
-        keep = np.isfinite(rows) & np.isfinite(cols) & (weights > 0)
-        r = np.rint(rows[keep]).astype(int)
-        c = np.rint(cols[keep]).astype(int)
-        inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
-        flat = np.ravel_multi_index((r[inside], c[inside]), self.grid.shape)
-        mass = np.bincount(flat, weights[keep][inside], minlength=self.grid.rows * self.grid.cols)
-        # relative to the largest object's mass, but never to less than a small object's
-        # foreground: the sigmoid's tails alone (nothing attended) must not make a place
-        top = max(mass.max(initial=0.0), self.params.place_min_mass)
-        relative = (mass / top) ** self.params.place_contrast
-        spot = gaussian_filter(relative.reshape(self.grid.shape), self.params.place_sigma)
-        peak = spot.max()
-        return spot * (relative.max() / peak) if peak > 0 else spot
+    def place_of(
+        self, values: np.ndarray, table_xy: np.ndarray, object_xy: np.ndarray, covered: np.ndarray
+    ) -> np.ndarray:
+        """``values`` (the FVF) on the table as :meth:`to_table`, each object's samples weighted
+        by its share: (its mass / the largest object's mass) ** contrast. Objects are told
+        apart by their footprint centre (``object_xy`` where ``covered``); uncovered samples
+        keep weight 1."""
+        v = np.asarray(values, float).ravel()
+        centres = np.asarray(object_xy, float).reshape(-1, 2)
+        on_object = np.asarray(covered, bool).ravel() & np.isfinite(centres).all(axis=1)
+        weight = np.ones_like(v)
+        if on_object.any():
+            _, blob = np.unique(centres[on_object], axis=0, return_inverse=True)
+            mass = np.bincount(blob.ravel(), v[on_object])
+            share = mass / max(mass.max(), self.params.place_min_mass)
+            weight[on_object] = share[blob.ravel()] ** self.params.place_contrast
+        return self.to_table((v * weight).reshape(np.shape(values)), table_xy)
 
     def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
         """Population code over height samples, weighted by saliency (objects, not table)."""
@@ -177,8 +174,12 @@ class PerceptionInterface:
         self._set("table.guidance", self.to_table(self._output("guidance"), self.periphery(xy)))
         fvf = self._output("fvf")
         self._set("attended_location", self.to_table(fvf, xy[fovea]))
-        object_xy = xy if features.object_xy is None else np.asarray(features.object_xy, float)
-        self._set("attended_place", self.place_of(fvf, object_xy[fovea]))
+        if features.object_xy is None or features.blob_height is None:
+            self._set("attended_place", self.to_table(fvf, xy[fovea]))
+        else:
+            covered = np.asarray(features.blob_height)[fovea] > 0
+            object_xy = np.asarray(features.object_xy, float)[fovea]
+            self._set("attended_place", self.place_of(fvf, xy[fovea], object_xy, covered))
         self._set("table.gaze", self.gaze_input(observation))
         self._set("camera_motion", self.camera_speed(observation))
 
