@@ -95,8 +95,11 @@ class IndexMemoryParameters:
     inhibition_sigma: float = 5.0
     slice_inhibition: float = 0.1  # per unit of output summed over the slice
     # a write is a three-way AND: index (ridge over space) + location (ridge over indices) +
-    # gate (homogeneous); 2 each reaches -5 + 6 = +1 only where all three coincide
-    write_gain: float = 2.0
+    # gate (homogeneous); 2.2 each reaches -5 + 6.6 = +1.6 only where all three coincide (two
+    # give -0.6). 2.0 (+1) needed the three together for ~100 ms, longer than a match holds
+    # the attended object in the closed loop (the FVF is released ~40 ms after the match);
+    # 2.2 writes in 60 ms (scripted test: sigma 2.5 spot, 60 ms of index + location first)
+    write_gain: float = 2.2
     # reading: the boosted slice's stored peak reaches -5 + 3 + 3 = +1 in the read-out
     readout_tau: float = 20.0
     readout_memory_gain: float = 3.0
