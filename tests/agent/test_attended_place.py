@@ -53,3 +53,18 @@ def test_the_fvf_at_rest_weighs_nothing():
     fvf, table_xy, object_xy, covered = _fovea(donut_samples=40)
     rest = np.full_like(fvf, 0.001)  # the sigmoid's tails
     assert io.place_of(rest, table_xy, object_xy, covered).max() < 0.01
+
+
+def test_the_place_is_the_footprint_centre_not_the_fixated_part():
+    io = _interface()
+    fvf = np.ones((8, 8))
+    plate = (-0.02, -0.05)
+    table_xy = np.zeros((8, 8, 2))
+    table_xy[...] = (0.0, -0.08)  # the FVF covers the plate's part near the fixation ...
+    object_xy = np.zeros((8, 8, 2))
+    object_xy[...] = plate  # ... of a plate standing here
+    place = io.place_of(fvf, table_xy, object_xy, np.ones((8, 8), bool))
+    r, c = np.unravel_index(np.argmax(place), place.shape)
+    x, y = io.grid.to_metres(r, c)
+    assert abs(x - plate[0]) <= 0.0051 and abs(y - plate[1]) <= 0.0051
+    assert place.max() == 1.0

@@ -681,15 +681,20 @@ class PerceptionParameters:
     fvf_excitation: float = 4.0
     fvf_sigma: float = 2.0
     fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
-    # the attended *place* (index memory's write location): the FVF on the table as the
-    # attended location, but each object's samples weighted by its share of the FVF, (mass /
-    # the largest object's mass) ** 2: where the FVF spills onto a neighbour that touches the
-    # fixated object in the image, a neighbour with 60 % of its mass gets 0.36, below the
-    # write's AND (-5 + 2 + 2 + 2 x 0.36 < 0), and the place stays on the fixated object
+    # the attended *place* (index memory's write location): where the attended object stands,
+    # its footprint centre from depth, not the part of it the FVF covers (a plate is wider
+    # than the fovea: the FVF's centroid lies towards the fixation). Each object at the fovea
+    # gets the FVF's largest value on it times its share of the FVF, (mass / the largest
+    # mass) ** 2: where the FVF spills onto a neighbour that touches the fixated object in the
+    # image, a neighbour with 60 % of its mass gets 0.36, below the write's AND
+    # (-5 + 2.2 x (2 + 0.36) < 0), and no place forms between the two
     place_contrast: float = 2.0
     # shares are relative to at least this mass (FVF output summed over ~3 samples, less than
     # any object's foreground): the sigmoid's tails alone, at rest, weigh nothing
     place_min_mass: float = 3.0
+    # the spot at the footprint centre (samples of the 1 cm table grid): index memory writes
+    # a spot of 2.5 within 60 ms (1.5 needed more than 200 ms)
+    place_sigma: float = 2.5
     # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
     # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
     feature_gain: float = 0.6

@@ -29,7 +29,7 @@ import math
 from typing import Protocol
 
 import numpy as np
-from scipy.ndimage import grey_closing
+from scipy.ndimage import gaussian_filter, grey_closing
 
 from intentio.dft import Architecture
 from intentio.world.assets import CAMERA_MAST
@@ -109,20 +109,31 @@ class PerceptionInterface:
     def place_of(
         self, values: np.ndarray, table_xy: np.ndarray, object_xy: np.ndarray, covered: np.ndarray
     ) -> np.ndarray:
-        """``values`` (the FVF) on the table as :meth:`to_table`, each object's samples weighted
-        by its share: (its mass / the largest object's mass) ** contrast. Objects are told
-        apart by their footprint centre (``object_xy`` where ``covered``); uncovered samples
-        keep weight 1."""
+        """Where the attended object stands: ``values`` (the FVF) collected per object at its
+        footprint centre (``object_xy`` where ``covered``), each object's samples weighted by
+        its share of the mass, (mass / the largest mass) ** contrast, then spread to a spot of
+        ``place_sigma`` with peak = the object's largest weighted value. Without any covered
+        sample the FVF on the table (:meth:`to_table`) is the place."""
         v = np.asarray(values, float).ravel()
         centres = np.asarray(object_xy, float).reshape(-1, 2)
         on_object = np.asarray(covered, bool).ravel() & np.isfinite(centres).all(axis=1)
-        weight = np.ones_like(v)
-        if on_object.any():
-            _, blob = np.unique(centres[on_object], axis=0, return_inverse=True)
-            mass = np.bincount(blob.ravel(), v[on_object])
-            share = mass / max(mass.max(), self.params.place_min_mass)
-            weight[on_object] = share[blob.ravel()] ** self.params.place_contrast
-        return self.to_table((v * weight).reshape(np.shape(values)), table_xy)
+        if not on_object.any():
+            return self.to_table(values, table_xy)
+        unique, blob = np.unique(centres[on_object], axis=0, return_inverse=True)
+        blob = blob.ravel()
+        mass = np.bincount(blob, v[on_object], minlength=len(unique))
+        share = (mass / max(mass.max(), self.params.place_min_mass)) ** self.params.place_contrast
+        strength = np.zeros(len(unique))
+        np.maximum.at(strength, blob, v[on_object])
+        strength *= share
+        rows, cols = self.grid.to_samples(unique[:, 0], unique[:, 1])
+        r, c = np.rint(rows).astype(int), np.rint(cols).astype(int)
+        inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
+        impulses = np.zeros(self.grid.shape)
+        np.maximum.at(impulses, (r[inside], c[inside]), strength[inside])
+        sigma = self.params.place_sigma
+        spot = gaussian_filter(impulses, sigma, mode="constant") * (2 * np.pi * sigma**2)
+        return np.minimum(spot, 1.0)
 
     def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
         """Population code over height samples, weighted by saliency (objects, not table)."""
