@@ -810,16 +810,16 @@ class AgentParameters:
     """The whole agent: the sub-networks' parameter sets, the Euler step, the control period
     and the seed. One seed drives every noise source of the run (and nothing else)."""
 
-    # ms; every tau >= 20 ms (dt / tau <= 0.5; the two 10 ms time constants of perception's
-    # IOR field and the behaviours' competition nodes are raised to 20 ms below). 10 ms halves
-    # the engine's cost against 5 ms; Figure 1 seed 1 succeeds with it (A1 A2 A3 A4, 39.5 s)
-    dt: float = 10.0
+    # ms; tau >= 20 ms everywhere (dt / tau <= 0.25). 10 ms halves the engine's cost, and
+    # Figure 1 seed 1 succeeds with it, but on the merged agent seeds 0 and 3 stalled in their
+    # first search (no saccade after a mismatch), so 5 ms stays until the loop is retuned
+    dt: float = 5.0
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
-    # ms between camera images (a multiple of control_period): rendering and the vision front
-    # end cost ~half of a control period's wall time at 50 Hz; between images the retinal
-    # inputs are held and the body and camera angles are still sensed every period. 25 Hz:
-    # Figure 1 seed 1 still succeeds (A1 A2 A3 A4, 39.3 s), the run is ~1.3x faster
-    vision_period: float = 40.0
+    # ms between camera images (a multiple of control_period); between images the retinal
+    # inputs are held and the body and camera angles are still sensed every period. 40 ms
+    # (25 Hz) makes the run ~1.3x faster and Figure 1 seed 1 succeeds, but it stalled seeds 0
+    # and 3 together with dt 10 ms; every tick (50 Hz) is what perception was tuned with
+    vision_period: float = 20.0
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
@@ -828,15 +828,13 @@ class AgentParameters:
     # blurs to only ~1.2 in the CoS field, which with 3.5 stayed at -0.35 and the camera
     # waited on the banana for ever
     perception: PerceptionParameters = field(
-        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3, ior_tau=20.0)
+        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3)
     )
     scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
     index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
     heights: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
     relations: RelationParameters = field(default_factory=RelationParameters)
-    motor: MotorParameters = field(
-        default_factory=lambda: MotorParameters(behaviour=BehaviourParameters(tau_competition=20.0))
-    )
+    motor: MotorParameters = field(default_factory=MotorParameters)
     # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action
     roles_tau: float = 20.0
     roles_match_gain: float = 2.0
