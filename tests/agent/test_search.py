@@ -63,21 +63,9 @@ def test_index_memory_holds_the_found_location(blue_cube_search):
     assert label(memory[net.params.standin_index] > 0.5)[1] == 1  # exactly one peak
 
 
-@pytest.mark.parametrize(
-    "seed",
-    [
-        0,
-        3,
-        pytest.param(
-            1,
-            marks=pytest.mark.xfail(
-                reason="known defect: with this noise the search ends (failure node) before the "
-                "green cube in the far corner is fixated; the search benchmark counts such cases",
-                strict=False,
-            ),
-        ),
-    ],
-)
+# seeds 1 and 2 were the far-corner defect: two priority peaks (the green cube and the blue
+# cube) made two target peaks, the camera aimed between them and both were inhibited unseen
+@pytest.mark.parametrize("seed", [0, 1, 2])
 def test_after_a_mismatch_the_next_saccade_goes_elsewhere(fast_backend, seed):
     world = World.from_scene(FIG1)
     result = run_search(

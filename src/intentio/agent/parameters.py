@@ -581,10 +581,21 @@ class PerceptionParameters:
     # cannot (-5 + 6 + 4 - 0.1 x 80 < 0), a newcomer cannot rise next to it (-5 + 6 - 4 < 0)
     priority_excitation: float = 4.0
     priority_sigma: float = 2.0
-    # per active sample: one object's peak (~30-60 samples) costs -3 to -6 everywhere else
-    priority_global_inhibition: float = -0.1
+    # per active sample: one object's peak costs -0.2 x its samples everywhere else. A cube's
+    # peak is only 13-20 samples: at -0.1 per sample (-1.5 to -2) a second candidate with half
+    # the guidance (-5 + 6 + 1.5 > 0) kept its own peak beside it, the saccade target had two
+    # peaks, the camera aimed at the table between them and the stall inhibited both objects
+    # uninspected (the Figure-1 green cube in the far corner, seeds 1 and 2)
+    priority_global_inhibition: float = -0.2
+    # ... and a broad excitation gives a peak back what its own samples cost it: a normalised
+    # Gaussian of sigma 6 samples gives a peak of N samples ~amplitude x N / (2 pi 36) at its
+    # centre, = 0.2 N for amplitude 45 (N up to ~40; a 60-sample plate keeps +2 net with the
+    # local excitation), while an object 10 cm away still pays ~75 % of the inhibition
+    priority_broad_excitation: float = 45.0
+    priority_broad_sigma: float = 6.0
     priority_noise: float = 0.2  # breaks ties between equal objects; more lets a peak wander
-    saliency_gain: float = 6.0  # a seen object alone: -5 + 6 = +1, free viewing picks it up
+    # a seen object alone: -5 + 6 = +1, free viewing picks it up (only while the search is on)
+    saliency_gain: float = 6.0
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
     trace_build: float = 40.0

@@ -37,7 +37,7 @@ class Fixation:
     time_ms: float  # when the saccade CoS fired (camera settled on the target)
     pan: float  # radians
     tilt: float
-    target: tuple[float, float]  # table (x, y) of the saccade target peak, m
+    target: tuple[float, float]  # table (x, y) of the fixated point (the gaze), m
     hue: float | None = None  # attended colour (deg), shape and height (m), when they formed
     shape: str | None = None
     height: float | None = None
@@ -176,15 +176,17 @@ def _tick(world, net: SearchNetwork, encoder: Callable):
 
 def next_search(world, net: SearchNetwork, cue, index: int, encoder: Callable | None = None):
     """Switch a network to a new cue and object index the way the conceptual structure's
-    production would (labelled stand-in): the search task drops for ``task_gap`` ms (which ends
-    the last search's CoS, failure and inhibition of return), then comes back with the new cue.
+    production would (labelled stand-in): the production switches to the new cue and the search
+    task drops for ``task_gap`` ms (which ends the last search's CoS, failure and inhibition of
+    return; the cue fields and scene memory's recall already follow the new cue, so the old
+    cue's candidates do not hold the priority map), then the task comes back.
     Scene memory and the memory of what was seen stay."""
     encoder = encoder or default_encoder(net.perception.params)
     s = net.params
     net.arch["standin.task"].value = 0.0
+    net.arch["standin.production"].value = cue_vector(*cue, strength=s.standin_production)
     for _ in range(round(s.task_gap / s.control_period)):
         _tick(world, net, encoder)
-    net.arch["standin.production"].value = cue_vector(*cue, strength=s.standin_production)
     net.arch["standin.index"].value = np.eye(s.max_objects)[index]
     net.arch["standin.task"].value = s.standin_production
 
@@ -232,7 +234,7 @@ def run_search(
         now_fixated = out(ports["fixation"]) > s.end_threshold
         now_mismatch = out(ports["mismatch"]) > s.end_threshold
         if now_fixated and not fixated:
-            target = io.grid.centroid(arch[ports["priority"].element].output) or (np.nan,) * 2
+            target = io.gaze_point(obs)  # where the camera looks when the fixation forms
             fixations.append(Fixation(elapsed, obs.pan, obs.tilt, tuple(map(float, target))))
             events.append({"time_ms": elapsed, "event": "fixation", "pan": obs.pan,
                            "tilt": obs.tilt})  # fmt: skip
