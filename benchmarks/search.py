@@ -3,7 +3,8 @@ plus absent cues. Prints success rate, false matches, saccades and simulated tim
 and the wall time per simulated second (rendering, vision front end, fields, physics).
 
 Run: ``python benchmarks/search.py [--layouts 20] [--objects 6] [--absent 1] [--seed 0]
-[--prior-memory]``. Pixels go through the vision front end (``intentio.agent.io``); ground truth
+[--prior-memory] [--first-layout K --no-fig1]`` (the last two run the layouts in parts).
+Pixels go through the vision front end (``intentio.agent.io``); ground truth
 is used only to score. Without ``--prior-memory`` every search starts with no memory of the
 scene, at the world's default view (which covers about half of the table), so some targets
 start out of view (column "in view"). With it, scene memory is on and one free-viewing pass
@@ -80,12 +81,11 @@ def search_all(scene: Scene, label: str, seed: int, absent: int, rows: list, pri
         result = run_search(world, (colour, shape), seed=seed, max_time_ms=20000.0,
                             network=network)  # fmt: skip
         wall = time.perf_counter() - start
+        # the fixated point at the search CoS; correct when the object nearest to it is the
+        # target (a gaze on the end of a 15 cm banana is > 5 cm from its centre)
         final = result.saccades[-1].target if result.found and result.saccades else None
-        correct = (
-            target is not None
-            and final is not None
-            and math.dist(final, target.position[:2]) < 0.05
-        )
+        nearest = min(truth, key=lambda t: math.dist(final, t.position[:2])) if final else None
+        correct = target is not None and nearest is target
         error = (
             math.dist(result.location, target.position[:2])
             if correct and result.location is not None
@@ -115,13 +115,16 @@ def main() -> None:
     parser.add_argument("--absent", type=int, default=1, help="absent cues per layout")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--prior-memory", action="store_true", help="scene memory, free view")
+    parser.add_argument("--first-layout", type=int, default=0, help="run in parts: first index")
+    parser.add_argument("--no-fig1", action="store_true", help="skip the Figure-1 scene")
     args = parser.parse_args()
     rows: list[dict] = []
     print("| layout | cue | present | in view | result | saccades | sim ms | loc. error cm "
           "| wall s / sim s |")  # fmt: skip
     print("|---|---|---|---|---|---:|---:|---:|---:|")
-    search_all(load_scene(FIG1), "fig1", args.seed, args.absent, rows, args.prior_memory)
-    for k in range(args.layouts):
+    if not args.no_fig1:
+        search_all(load_scene(FIG1), "fig1", args.seed, args.absent, rows, args.prior_memory)
+    for k in range(args.first_layout, args.first_layout + args.layouts):
         search_all(random_layout(1000 + k, args.objects), f"random {k}", args.seed, args.absent,
                    rows, args.prior_memory)  # fmt: skip
     present = [r for r in rows if r["present"]]
