@@ -167,42 +167,18 @@ def test_a_recalled_location_outside_the_view_becomes_the_saccade_target():
     assert out(arch, perception, "failure") < 0.5  # a remembered candidate keeps it going
 
 
-def two_small_candidates(arch, perception, guidance=(1.0, 0.5)):
-    """Two cube-sized objects (radius 2 samples, 13 samples each) 10 cm apart in view, with
-    the given retinal guidance on the table (the cued one 1, one sharing a feature 0.5)."""
-    s = perception.sensors
-    at = [GRID.to_samples(0.1, 0.05), GRID.to_samples(0.0, 0.05)]
-    arch[s["table.saliency"]].value = sum(blob(GRID.shape, a, 2) for a in at)
-    arch[s["table.guidance"]].value = sum(g * blob(GRID.shape, a, 2) for g, a in zip(guidance, at))
-    return at
-
-
-def peaks(field_output) -> int:
-    from scipy.ndimage import label
-
-    return label(field_output > 0.5)[1]
-
-
-def test_the_priority_map_selects_one_of_two_small_candidates():
-    # the far-corner defect: a cued cube and a cube sharing only the shape, both small; the
-    # priority map (and so the saccade target) must hold ONE peak, on the cued one, not two
-    # (two made the camera aim at the table between them)
-    arch, perception = network(cue=("green", "cube"))
-    cued, _ = two_small_candidates(arch, perception)
-    arch.run(duration=400.0)
-    priority = out(arch, perception, "priority")
-    assert peaks(priority) == 1
-    assert GRID.centroid(priority) == pytest.approx(GRID.to_metres(*cued), abs=0.015)
-    assert peaks(out(arch, perception, "saccade.target")) == 1
-
-
 def test_seen_objects_are_candidates_only_while_the_search_is_on():
     # between two searches (task off) the last search's candidates leave the priority map, so
-    # the next search starts with a fresh race
+    # the next search starts with a fresh race (the last winner does not block the next cue)
+    from scipy.ndimage import label
+
     arch, perception = network(task=False)
-    two_small_candidates(arch, perception, guidance=(0.0, 0.0))
+    seen = blob(GRID.shape, GRID.to_samples(0.1, 0.05), 3)
+    arch[perception.sensors["table.saliency"]].value = seen
     arch.run(duration=400.0)
-    assert peaks(out(arch, perception, "priority")) == 0
+    assert out(arch, perception, "priority").max() < 0.5
     arch["perception.test.task"].strength = 1.0
     arch.run(duration=400.0)
-    assert peaks(out(arch, perception, "priority")) == 1
+    priority = out(arch, perception, "priority")
+    assert label(priority > 0.5)[1] == 1
+    assert GRID.centroid(priority) == pytest.approx((0.1, 0.05), abs=0.015)

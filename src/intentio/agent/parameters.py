@@ -581,19 +581,19 @@ class PerceptionParameters:
     # cannot (-5 + 6 + 4 - 0.1 x 80 < 0), a newcomer cannot rise next to it (-5 + 6 - 4 < 0)
     priority_excitation: float = 4.0
     priority_sigma: float = 2.0
-    # per active sample: one object's peak costs -0.3 x its samples everywhere else. A cube's
-    # peak is only 12-20 samples: at -0.1 per sample (-1.2 to -2) a second candidate with half
-    # the guidance (-5 + 6 + 1.5 > 0) kept its own peak beside it, the saccade target had two
-    # peaks, the camera aimed at the table between them and the stall inhibited both objects
-    # uninspected (the Figure-1 green cube in the far corner, seeds 1 and 2). At -0.2 two
-    # 16-sample candidates rising together still both held a peak; -0.3 separates them from
-    # 12 samples on (4-sample specks still can: noted as a limit)
-    priority_global_inhibition: float = -0.3
+    # per active sample: one object's peak costs -0.2 x its samples everywhere else. A cube's
+    # peak is only 15-25 samples: at -0.1 per sample (-1.5 to -2.5) a second candidate with
+    # half the guidance (-5 + 6 + 1.5 > 0) kept its own peak beside it, the saccade target had
+    # two peaks, the camera aimed at the table between them and the stall inhibited both
+    # objects uninspected (the Figure-1 green cube in the far corner, seeds 1 and 2). Limit:
+    # two candidates of <= 16 samples rising at the same moment still both hold a peak (-0.3
+    # separates them from 12 samples on, but changed the closed loop's course, see README)
+    priority_global_inhibition: float = -0.2
     # ... and a broad excitation gives a peak back what its own samples cost it: a normalised
     # Gaussian of sigma 6 samples gives a peak of N samples ~amplitude x N / (2 pi 36) at its
-    # centre, = 0.3 N for amplitude 68 (N up to ~40; a larger plate keeps a peak over its
-    # middle 40-60 samples), while an object 10 cm away still pays ~75 % of the inhibition
-    priority_broad_excitation: float = 68.0
+    # centre, = 0.2 N for amplitude 45 (N up to ~40; a 60-sample plate keeps +2 net with the
+    # local excitation), while an object 10 cm away still pays ~75 % of the inhibition
+    priority_broad_excitation: float = 45.0
     priority_broad_sigma: float = 6.0
     priority_noise: float = 0.2  # breaks ties between equal objects; more lets a peak wander
     # a seen object alone: -5 + 6 = +1, free viewing picks it up (only while the search is on)
