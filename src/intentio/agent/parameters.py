@@ -55,6 +55,15 @@ class ConceptParameters:
     stall_drive: float = 7.0  # ... driven by START, ...
     stall_inhibition: float = 10.0  # ... held down while any action is active
     recall_gain: float = 3.0  # STALL and DONE_r re-boost row r (an AND)
+    # beyond the paper: anchors first (see concepts.py docstring)
+    # FOUND_o -> KNOWN_o (tau_fast): -5 + 8 crosses 0 ~20 ms into a match that lasts ~100 ms;
+    # self-excitation latches it
+    known_gain: float = 8.0
+    need_gain: float = 6.0  # relative_to_a -> NEED_a: -5 + 6 > 0 while a is unknown ...
+    need_release: float = 10.0  # ... KNOWN_a holds it at -5 + 6 - 10 (and releases a latch)
+    # NEED_a into a's bound OC nodes: -5 + 3 (plan) + 8 - 5 (the selected location inhibits)
+    # = +1, so the anchor wins over the location that asked for it
+    need_support: float = 8.0
 
     def validate(self) -> None:
         """Raise ValueError for unusable sizes."""
@@ -682,6 +691,15 @@ class PerceptionParameters:
     fvf_excitation: float = 4.0
     fvf_sigma: float = 2.0
     fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
+    # the attended *place* (index memory's write location): the FVF's mass collected at the
+    # footprint centre of the object each retinal sample shows, relative to the largest, then
+    # blurred to an object-sized spot (samples of the 1 cm table grid). Where the FVF spills
+    # onto a neighbour that touches the fixated object in the image, the neighbour gets only
+    # its smaller share (below the write's AND), not a place between the two
+    place_sigma: float = 1.5
+    # relative mass ** 2: a neighbour with 60 % of the fixated object's mass gets 0.36, below
+    # the write's AND (-5 + 2 + 2 + 2 x 0.36 < 0)
+    place_contrast: float = 2.0
     # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
     # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
     feature_gain: float = 0.6
