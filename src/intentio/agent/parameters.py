@@ -95,8 +95,11 @@ class IndexMemoryParameters:
     inhibition_sigma: float = 5.0
     slice_inhibition: float = 0.1  # per unit of output summed over the slice
     # a write is a three-way AND: index (ridge over space) + location (ridge over indices) +
-    # gate (homogeneous); 2 each reaches -5 + 6 = +1 only where all three coincide
-    write_gain: float = 2.0
+    # gate (homogeneous); 2.2 each reaches -5 + 6.6 = +1.6 only where all three coincide (two
+    # give -0.6). 2.0 (+1) needed the three together for ~100 ms, longer than a match holds
+    # the attended object in the closed loop (the FVF is released ~40 ms after the match);
+    # 2.2 writes in 60 ms (scripted test: sigma 2.5 spot, 60 ms of index + location first)
+    write_gain: float = 2.2
     # reading: the boosted slice's stored peak reaches -5 + 3 + 3 = +1 in the read-out
     readout_tau: float = 20.0
     readout_memory_gain: float = 3.0
@@ -691,15 +694,20 @@ class PerceptionParameters:
     fvf_excitation: float = 4.0
     fvf_sigma: float = 2.0
     fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
-    # the attended *place* (index memory's write location): the FVF's mass collected at the
-    # footprint centre of the object each retinal sample shows, relative to the largest, then
-    # blurred to an object-sized spot (samples of the 1 cm table grid). Where the FVF spills
-    # onto a neighbour that touches the fixated object in the image, the neighbour gets only
-    # its smaller share (below the write's AND), not a place between the two
-    place_sigma: float = 1.5
-    # relative mass ** 2: a neighbour with 60 % of the fixated object's mass gets 0.36, below
-    # the write's AND (-5 + 2 + 2 + 2 x 0.36 < 0)
+    # the attended *place* (index memory's write location): where the attended object stands,
+    # its footprint centre from depth, not the part of it the FVF covers (a plate is wider
+    # than the fovea: the FVF's centroid lies towards the fixation). Each object at the fovea
+    # gets the FVF's largest value on it times its share of the FVF, (mass / the largest
+    # mass) ** 2: where the FVF spills onto a neighbour that touches the fixated object in the
+    # image, a neighbour with 60 % of its mass gets 0.36, below the write's AND
+    # (-5 + 2.2 x (2 + 0.36) < 0), and no place forms between the two
     place_contrast: float = 2.0
+    # shares are relative to at least this mass (FVF output summed over ~3 samples, less than
+    # any object's foreground): the sigmoid's tails alone, at rest, weigh nothing
+    place_min_mass: float = 3.0
+    # the spot at the footprint centre (samples of the 1 cm table grid): index memory writes
+    # a spot of 2.5 within 60 ms (1.5 needed more than 200 ms)
+    place_sigma: float = 2.5
     # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
     # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
     feature_gain: float = 0.6
@@ -815,8 +823,16 @@ class AgentParameters:
     """The whole agent: the sub-networks' parameter sets, the Euler step, the control period
     and the seed. One seed drives every noise source of the run (and nothing else)."""
 
-    dt: float = 5.0  # ms; tau >= 20 ms everywhere
+    # ms; every tau >= 20 ms (dt / tau <= 0.5; the two 10 ms time constants of perception's
+    # IOR field and the behaviours' competition nodes are raised to 20 ms below). 10 ms halves
+    # the engine's cost against 5 ms; Figure 1 seed 1 succeeds with it (A1 A2 A3 A4, 39.5 s)
+    dt: float = 10.0
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
+    # ms between camera images (a multiple of control_period): rendering and the vision front
+    # end cost ~half of a control period's wall time at 50 Hz; between images the retinal
+    # inputs are held and the body and camera angles are still sensed every period. 25 Hz:
+    # Figure 1 seed 1 still succeeds (A1 A2 A3 A4, 39.3 s), the run is ~1.3x faster
+    vision_period: float = 40.0
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
@@ -825,13 +841,15 @@ class AgentParameters:
     # blurs to only ~1.2 in the CoS field, which with 3.5 stayed at -0.35 and the camera
     # waited on the banana for ever
     perception: PerceptionParameters = field(
-        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3)
+        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3, ior_tau=20.0)
     )
     scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
     index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
     heights: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
     relations: RelationParameters = field(default_factory=RelationParameters)
-    motor: MotorParameters = field(default_factory=MotorParameters)
+    motor: MotorParameters = field(
+        default_factory=lambda: MotorParameters(behaviour=BehaviourParameters(tau_competition=20.0))
+    )
     # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action
     roles_tau: float = 20.0
     roles_match_gain: float = 2.0
@@ -841,3 +859,15 @@ class AgentParameters:
     # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
     # were never looked at again and the search failed) ...
     recall_gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name, value, unit in (
+            ("control_period", self.control_period, self.dt),
+            ("vision_period", self.vision_period, self.control_period),
+        ):
+            ratio = value / unit
+            if not (value > 0 and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
+                raise ValueError(
+                    f"AgentParameters: {name} ({value} ms) must be a positive whole multiple "
+                    f"of {'dt' if name == 'control_period' else 'control_period'} ({unit} ms)"
+                )

@@ -106,25 +106,34 @@ class PerceptionInterface:
         np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
         return grey_closing(out, size=(3, 3), mode="constant")
 
-    def place_of(self, values: np.ndarray, object_xy: np.ndarray) -> np.ndarray:
-        """Per table cell the mass of ``values`` at the objects' footprint centres, relative to
-        the largest and sharpened, blurred to an object-sized spot (peak 1; all 0 when nothing
-        is held)."""
-        xy = np.asarray(object_xy, float).reshape(-1, 2)
-        weights = np.asarray(values, float).ravel()
-        rows, cols = self.grid.to_samples(xy[:, 0], xy[:, 1])
-        keep = np.isfinite(rows) & np.isfinite(cols) & (weights > 0)
-        r = np.rint(rows[keep]).astype(int)
-        c = np.rint(cols[keep]).astype(int)
+    def place_of(
+        self, values: np.ndarray, table_xy: np.ndarray, object_xy: np.ndarray, covered: np.ndarray
+    ) -> np.ndarray:
+        """Where the attended object stands: ``values`` (the FVF) collected per object at its
+        footprint centre (``object_xy`` where ``covered``), each object's samples weighted by
+        its share of the mass, (mass / the largest mass) ** contrast, then spread to a spot of
+        ``place_sigma`` with peak = the object's largest weighted value. Without any covered
+        sample the FVF on the table (:meth:`to_table`) is the place."""
+        v = np.asarray(values, float).ravel()
+        centres = np.asarray(object_xy, float).reshape(-1, 2)
+        on_object = np.asarray(covered, bool).ravel() & np.isfinite(centres).all(axis=1)
+        if not on_object.any():
+            return self.to_table(values, table_xy)
+        unique, blob = np.unique(centres[on_object], axis=0, return_inverse=True)
+        blob = blob.ravel()
+        mass = np.bincount(blob, v[on_object], minlength=len(unique))
+        share = (mass / max(mass.max(), self.params.place_min_mass)) ** self.params.place_contrast
+        strength = np.zeros(len(unique))
+        np.maximum.at(strength, blob, v[on_object])
+        strength *= share
+        rows, cols = self.grid.to_samples(unique[:, 0], unique[:, 1])
+        r, c = np.rint(rows).astype(int), np.rint(cols).astype(int)
         inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
-        flat = np.ravel_multi_index((r[inside], c[inside]), self.grid.shape)
-        mass = np.bincount(flat, weights[keep][inside], minlength=self.grid.rows * self.grid.cols)
-        top = mass.max(initial=0.0)
-        if top <= 0:
-            return np.zeros(self.grid.shape)
-        relative = (mass / top) ** self.params.place_contrast
-        spot = gaussian_filter(relative.reshape(self.grid.shape), self.params.place_sigma)
-        return spot / spot.max()
+        impulses = np.zeros(self.grid.shape)
+        np.maximum.at(impulses, (r[inside], c[inside]), strength[inside])
+        sigma = self.params.place_sigma
+        spot = gaussian_filter(impulses, sigma, mode="constant") * (2 * np.pi * sigma**2)
+        return np.minimum(spot, 1.0)
 
     def height_code(self, height: np.ndarray, saliency: np.ndarray) -> np.ndarray:
         """Population code over height samples, weighted by saliency (objects, not table)."""
@@ -176,8 +185,12 @@ class PerceptionInterface:
         self._set("table.guidance", self.to_table(self._output("guidance"), self.periphery(xy)))
         fvf = self._output("fvf")
         self._set("attended_location", self.to_table(fvf, xy[fovea]))
-        object_xy = xy if features.object_xy is None else np.asarray(features.object_xy, float)
-        self._set("attended_place", self.place_of(fvf, object_xy[fovea]))
+        if features.object_xy is None or features.blob_height is None:
+            self._set("attended_place", self.to_table(fvf, xy[fovea]))
+        else:
+            covered = np.asarray(features.blob_height)[fovea] > 0
+            object_xy = np.asarray(features.object_xy, float)[fovea]
+            self._set("attended_place", self.place_of(fvf, xy[fovea], object_xy, covered))
         self._set("table.gaze", self.gaze_input(observation))
         self._set("camera_motion", self.camera_speed(observation))
 

@@ -11,18 +11,17 @@ from __future__ import annotations
 import os
 from collections import Counter
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-
-import numpy as np
 
 from ..architecture import Architecture
 from ..couplings import Coupling, Projection
 from ..element import Element
 from ..errors import DFTError
+from .context import Context, decide_roles, element_slot, out_slots
 from .format import CedarFormatError, Graph, Step, UnsupportedStepError, _collect, _read_json
 from .placeholders import add_placeholders
-from .steps import CedarStepType, lookup
+from .steps import lookup
 
 
 @dataclass
@@ -34,68 +33,6 @@ class Route:
     couplings: list[Coupling]
     target: str
     slot: str
-
-
-@dataclass
-class Context:
-    """What the readers and routing hooks may ask about the file being loaded."""
-
-    path: str
-    graph: Graph
-    element_steps: set[str] = field(default_factory=set)
-    arriving: tuple[str, str] = ("", "")
-
-    def row(self, name: str) -> CedarStepType | None:
-        return lookup(self.graph.steps[name].type)
-
-    def operands(self, name: str, slot: str | None) -> list[tuple[str, str]]:
-        """(step, output slot) feeding ``name`` (on ``slot``, or on any slot)."""
-        return [(s, ss) for s, ss, d, ds in self.graph.edges if d == name and slot in (None, ds)]
-
-    def is_element_output(self, name: str, slot: str) -> bool:
-        """True when ``name.slot`` is an element's output (what couplings may read each step)."""
-        return name in self.element_steps and slot != "activation"
-
-    def multiply_carrier(self, name: str, operands: list[tuple[str, str]]) -> int | None:
-        """Which operand carries a product along its path (None: none can; see as_element)."""
-        indirect = [i for i, o in enumerate(operands) if not self.is_element_output(*o)]
-        if len(indirect) > 1:
-            return None
-        if indirect:
-            return indirect[0]
-        sizes = [self.size_of(s) for s, _ in operands]
-        return sizes.index(max(sizes))
-
-    def element_name(self, name: str, slot: str) -> str:
-        """The element an output slot is read from: the step itself, or for an unsupported
-        step with several output slots in use, its placeholder ``'step.slot'``."""
-        if lookup(self.graph.steps[name].type) is None and len(_out_slots(self.graph, name)) > 1:
-            return f"{name}.{slot}"
-        return name
-
-    def size_of(self, name: str) -> int:
-        sizes = self.graph.steps[name].params.get("sizes")
-        if isinstance(sizes, list):
-            return int(np.prod([int(float(v)) for v in sizes]))
-        return 1
-
-
-def _role(ctx: Context, step: Step) -> str:
-    """'element', 'coupling', 'connector' or 'unsupported'."""
-    if step.kind == "connector":
-        return "connector"
-    row = lookup(step.type)
-    if row is None:
-        return "unsupported"
-    if row.role in ("dynamic", "source") or row.element:
-        return "element"
-    if row.as_element is not None and row.as_element(ctx, step):
-        return "element"
-    return "coupling"
-
-
-def _out_slots(graph: Graph, name: str) -> list[str]:
-    return list(dict.fromkeys(ss for s, ss, _, _ in graph.edges if s == name))
 
 
 def _walk(
@@ -115,7 +52,7 @@ def _walk(
         step = graph.steps[dst]
         role = roles[dst]
         if role == "element":
-            yield couplings, dst, dst_slot
+            yield couplings, dst, element_slot(ctx, dst, dst_slot, (src, src_slot))
             continue
         if role == "unsupported":
             sinks.append(Route("", "", list(couplings), dst, dst_slot))
@@ -124,7 +61,7 @@ def _walk(
             raise CedarFormatError(
                 f"{ctx.path}: processing steps form a loop through '{dst}' with no field in it"
             )
-        for out_slot in _out_slots(graph, dst):
+        for out_slot in out_slots(graph, dst):
             if role == "connector":
                 added: list[Coupling] | None = []
             else:
@@ -201,36 +138,53 @@ def load_cedar(
         if s.kind != "connector"
         and (lookup(s.type) is None or lookup(s.type).role in ("dynamic", "source"))
     }
-    roles: dict[str, str] = {}
-    for step in graph.steps.values():  # elements first: as_element hooks ask about them
-        roles[step.name] = _role(ctx, step)
-        if roles[step.name] == "element":
-            ctx.element_steps.add(step.name)
+    roles = decide_roles(ctx)
     _check_output_slots(ctx, roles)
     routes: list[Route] = []
     sinks: list[Route] = []
     for name, role in roles.items():
         if role not in ("element", "unsupported"):
             continue
-        for slot in _out_slots(graph, name):
+        for slot in out_slots(graph, name):
             found: list[Route] = []
             for couplings, target, target_slot in _walk(ctx, roles, name, slot, [], (name,), found):
                 routes.append(Route(name, slot, couplings, target, target_slot))
             for sink in found:
                 sinks.append(Route(name, slot, sink.couplings, sink.target, sink.slot))
+    operands = _operand_counts(ctx, roles, routes)
     for name, role in roles.items():
         if role == "element" and lookup(graph.steps[name].type) is not None:
-            arch.add(_read_element(ctx, graph.steps[name]))
+            arch.add(_read_element(ctx, graph.steps[name], operands.get(name)))
     element_of = add_placeholders(arch, ctx, roles, routes, sinks)
     _connect(arch, ctx, routes, element_of)
     return arch
 
 
-def _read_element(ctx: Context, step: Step) -> Element:
+def _operand_counts(ctx: Context, roles: dict[str, str], routes: list[Route]) -> dict[str, int]:
+    """For each element with a slot per operand, how many numbered slots it needs: one per
+    cedar operand when some operand is reached by several paths (their sum), else 0 (the
+    single slot 'operands', each path one factor; the routes are renamed to it)."""
+    counts = {}
+    for name, role in roles.items():
+        row = ctx.row(name) if role == "element" else None
+        if row is None or not row.operand_slots:
+            continue
+        into = [r for r in routes if r.target == name]
+        if len(into) == len({r.slot for r in into}):
+            for r in into:
+                r.slot = "operands"
+            counts[name] = 0
+        else:
+            counts[name] = len(ctx.operands(name, None))
+    return counts
+
+
+def _read_element(ctx: Context, step: Step, operands: int | None = None) -> Element:
     row = lookup(step.type)
     read = row.read_element if (row.read_element and not row.element) else row.read
+    more = {"operands": operands or 0} if row.operand_slots else {}
     try:
-        return read(step, ctx.path)
+        return read(step, ctx.path, **more)
     except CedarFormatError:
         raise
     except DFTError as exc:

@@ -5,14 +5,15 @@ unsupported steps are written back as the steps they stand for."""
 from __future__ import annotations
 
 import os
+from collections import Counter
 from pathlib import Path
 
 from ...atomic import atomic_path
 from ..architecture import Architecture
 from ..element import Element
 from ..field import NeuralField
-from .format import CedarFormatError
-from .steps import writer_for
+from .format import CedarFormatError, Obj
+from .steps import SUM, input_collections, writer_for, written_slot
 from .values import Pairs, encode
 
 
@@ -41,6 +42,7 @@ class _Writer:
             for element, slot in info["outputs"].items()
         }
         self.originals = originals
+        self.names: set[str] = set()
 
     def endpoint(self, name: str, read: str = "output") -> str:
         """'step.slot' of an element's output (or of a field's activation)."""
@@ -52,8 +54,8 @@ class _Writer:
             return f"{name}.{'activation' if read == 'activation' else 'sigmoided activation'}"
         return f"{name}.{_element_step(element)[2][0]}"
 
-    def chain(self, label: str, source: str, read: str, couplings, target: str) -> None:
-        """Steps for ``couplings`` from ``source`` to the endpoint ``target``."""
+    def chain(self, label: str, source: str, read: str, couplings) -> str:
+        """Steps for ``couplings`` from ``source``; the endpoint of what comes out."""
         current = self.endpoint(source, read)
         for k, coupling in enumerate(couplings):
             name = f"{label} [{k}] {type(coupling).__name__}"
@@ -64,36 +66,84 @@ class _Writer:
                 )
             step_type, write, _ = found
             params, in_slot, out_slot, reads = write(coupling, name)
-            self.steps.append((step_type, params))
+            self.add_step(step_type, params)
             self.connections.append({"source": current, "target": f"{name}.{in_slot}"})
             for other, slot in reads:
                 self.connections.append(
                     {"source": self.endpoint(other), "target": f"{name}.{slot}"}
                 )
             current = f"{name}.{out_slot}"
-        self.connections.append({"source": current, "target": target})
+        return current
+
+    def add_step(self, step_type: str, params) -> None:
+        name = params.get("name")
+        if name in self.names:
+            raise CedarFormatError(
+                f"two steps would be named '{name}' in the cedar file; rename the element"
+            )
+        self.names.add(name)
+        self.steps.append((step_type, params))
+
+    def target_of(self, step: str, slot: str, cedar_slot: str, summed: bool) -> str:
+        """Where a path into ``step.slot`` ends: the cedar slot itself, or when ``summed``
+        (several paths into a slot that takes one connection in cedar, or into one operand
+        of a product) the terms of a Sum step that feeds it, which is what the engine does
+        with them."""
+        if not summed:
+            return f"{step}.{cedar_slot}"
+        name = f"{step} [{slot}] Sum"
+        if name not in self.names:
+            self.add_step(SUM, {"name": name})
+            self.connections.append({"source": f"{name}.sum", "target": f"{step}.{cedar_slot}"})
+        return f"{name}.terms"
+
+
+def _operand_index(slot: str) -> int:
+    """i of a Product's slot 'operand i'; 0 for any other slot."""
+    head, _, number = slot.rpartition(" ")
+    return int(number) if head == "operand" and number.isdigit() else 0
 
 
 def save_cedar(architecture: Architecture, path: str | os.PathLike) -> Path:
     """Write ``architecture`` as a cedar file (atomically). Each coupling becomes a processing
     step named ``<source> -> <target> [i] [k] <Type>``; placeholders of unsupported steps are
-    written back as those steps with their parameters and inputs. ``load_cedar`` reads the
+    written back as those steps with their parameters and inputs. Several connections into a
+    slot that takes one in cedar (all but a field's input, Sum's terms and ComponentMultiply's
+    operands) arrive through a Sum step ``<target> [<slot>] Sum``. ``load_cedar`` reads the
     file back to the same architecture."""
     w = _Writer(architecture)
     for e in architecture.elements.values():
         if e.name in w.placeholder_of:
             continue
         step_type, params, _ = _element_step(e)
-        w.steps.append((step_type, params))
-    for info in w.originals.values():
-        w.steps.append((info["type"], info["params"]))
-    for index, c in enumerate(architecture.connections):
-        label = f"{c.source.name} -> {c.target.name} [{index}]"
-        w.chain(label, c.source.name, c.read, c.couplings, f"{c.target.name}.{c.slot}")
+        w.add_step(step_type, params)
     for step, info in w.originals.items():
-        for k, i in enumerate(info["inputs"]):
-            label = f"{i['source']} -> {step} [in {k}]"
-            w.chain(label, i["source"], i["read"], i["couplings"], f"{step}.{i['slot']}")
+        # a step inside a group is known by its qualified name; the file written is flat
+        w.add_step(
+            info["type"], Obj([(k, step if k == "name" else v) for k, v in info["params"].items()])
+        )
+    paths = [
+        (c.source.name, c.read, c.couplings, c.target.name, c.slot, f"[{index}]")
+        for index, c in enumerate(architecture.connections)
+    ] + [
+        (i["source"], i["read"], i["couplings"], step, i["slot"], f"[in {k}]")
+        for step, info in w.originals.items()
+        for k, i in enumerate(info["inputs"])
+    ]
+    # a product's operands are numbered by the order of cedar's connections into it
+    paths.sort(key=lambda path: _operand_index(path[4]))
+    arriving = Counter((step, slot) for *_, step, slot, _ in paths)
+    for source, read, couplings, step, slot, index in paths:
+        if step in w.originals:
+            collection = slot in w.originals[step].get("collections", (slot,))
+            cedar_slot = slot
+        else:
+            collection = slot in input_collections(architecture[step])
+            cedar_slot = written_slot(architecture[step], slot)
+        end = w.chain(f"{source} -> {step} {index}", source, read, couplings)
+        summed = arriving[(step, slot)] > 1 and not collection
+        target = w.target_of(step, slot, cedar_slot, summed)
+        w.connections.append({"source": end, "target": target})
     document = {
         "meta": {"format": "1"},
         "steps": w.steps,
