@@ -165,20 +165,3 @@ def test_a_recalled_location_outside_the_view_becomes_the_saccade_target():
     pan, tilt = interface.saccade_command()
     assert (pan, tilt) == pytest.approx(pan_tilt_towards((*where, 0.03), CAMERA_MAST), abs=0.02)
     assert out(arch, perception, "failure") < 0.5  # a remembered candidate keeps it going
-
-
-def test_seen_objects_are_candidates_only_while_the_search_is_on():
-    # between two searches (task off) the last search's candidates leave the priority map, so
-    # the next search starts with a fresh race (the last winner does not block the next cue)
-    from scipy.ndimage import label
-
-    arch, perception = network(task=False)
-    seen = blob(GRID.shape, GRID.to_samples(0.1, 0.05), 3)
-    arch[perception.sensors["table.saliency"]].value = seen
-    arch.run(duration=400.0)
-    assert out(arch, perception, "priority").max() < 0.5
-    arch["perception.test.task"].strength = 1.0
-    arch.run(duration=400.0)
-    priority = out(arch, perception, "priority")
-    assert label(priority > 0.5)[1] == 1
-    assert GRID.centroid(priority) == pytest.approx((0.1, 0.05), abs=0.015)

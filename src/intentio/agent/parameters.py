@@ -608,8 +608,7 @@ class PerceptionParameters:
     priority_broad_excitation: float = 45.0
     priority_broad_sigma: float = 6.0
     priority_noise: float = 0.2  # breaks ties between equal objects; more lets a peak wander
-    # a seen object alone: -5 + 6 = +1, free viewing picks it up (only while the search is on)
-    saliency_gain: float = 6.0
+    saliency_gain: float = 6.0  # a seen object alone: -5 + 6 = +1, free viewing picks it up
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
     trace_build: float = 40.0

@@ -13,8 +13,7 @@ Spaces (MODEL.md 4.2, 4.3; sizes from :class:`PerceptionParameters`):
   table, not on the retina, so that inhibition of return and scene-memory recall stay where the
   objects are while the camera moves, and a remembered object outside the view can win. It
   selects one candidate also among small objects (per-sample global inhibition, balanced for a
-  peak's own samples by a broad excitation), and seen objects are candidates only while the
-  search is on (each search starts with a fresh race). The
+  peak's own samples by a broad excitation). The
   host moves retinal maps onto the table each control tick through the camera model
   (``table.saliency``, ``table.guidance``, ``attended_location``: a per-sample coordinate
   transform of a sensor map or of a field output into an ExternalInput, see

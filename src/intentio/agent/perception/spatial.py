@@ -26,10 +26,7 @@ def add_priority(b: Parts) -> None:
     # candidate after the camera has turned away (MODEL.md 4.1's spatial memory, minimal)
     b.arch.add(Preshape(b.name("seen"), table, p.trace_build, p.trace_decay))
     b.link("table.saliency", "seen")
-    # the seen objects are candidates of a search only: without the task they drop out of the
-    # map, so every search starts with a fresh race (the last search's winner, where the
-    # camera still looks, does not block the next cue's candidates)
-    b.link("seen", "priority", ComponentMultiply(b.name("search")), gain(p.saliency_gain))
+    b.link("seen", "priority", gain(p.saliency_gain))
     b.link("table.guidance", "priority", gain(p.guidance_gain))
     b.field(
         "ior", table, tau=p.ior_tau, kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)]
