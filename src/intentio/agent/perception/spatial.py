@@ -15,7 +15,10 @@ def add_priority(b: Parts) -> None:
     b.field(
         "priority",
         table,
-        kernels=[gauss(p.priority_excitation, p.priority_sigma, 2)],
+        kernels=[
+            gauss(p.priority_excitation, p.priority_sigma, 2),
+            gauss(p.priority_broad_excitation, p.priority_broad_sigma, 2),
+        ],
         glob=p.priority_global_inhibition,
         noise=p.priority_noise,
     )
