@@ -122,10 +122,12 @@ def run_plan(
     settle_ms: float = 500.0,
     failure_ms: float = 5000.0,
     camera_size: tuple[int, int] = CAMERA_SIZE,
+    harness: Callable[[World, Agent, float], None] | None = None,
 ) -> RunResult:
     """Perform ``plan_path`` on ``scene_path``; see the module docstring. A search whose
     failure node (nothing left that could match) stays on for ``failure_ms`` ends the run as a
-    stall too."""
+    stall too. ``harness(world, agent, now_ms)`` (evaluation only, e.g. ``intentio trials
+    --perturb``) is called after every control step; it may change the world, never the agent."""
     plan, scene = load_plan(Path(plan_path)), load_scene(Path(scene_path))
     world = World(scene, seed=seed, width=camera_size[0], height=camera_size[1])
     agent = Agent(world, plan, params, seed=seed)
@@ -150,6 +152,8 @@ def run_plan(
         while agent.arch.time < max_time_s * 1000.0:
             agent.step()
             now = agent.arch.time
+            if harness is not None:
+                harness(world, agent, now)
             for probe in probes:
                 for event in probe.check(agent.arch, log):
                     name = event.detail.get("name")

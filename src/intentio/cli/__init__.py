@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
-from . import agent_search, agent_transport, dft, plan, run, world  # noqa: F401  (register)
+from . import (  # noqa: F401  (register)
+    agent_search,
+    agent_transport,
+    dft,
+    plan,
+    run,
+    trials,  # noqa: F401  (register)
+    world,
+)
 from .apps import app
 
 __all__ = ["app"]

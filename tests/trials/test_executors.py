@@ -1,0 +1,111 @@
+"""The sweep machinery with injected run functions: crashes, resume, interruption, options."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+from trial_functions import DYING_SEED, RAISING_SEED, raise_or_die, synthetic_row
+
+from intentio.trials import (
+    SweepMismatchError,
+    SweepOptions,
+    plan_tasks,
+    run_local,
+    run_sweep,
+)
+from intentio.world import load_scene
+
+OPTIONS = SweepOptions(max_time_s=1.0)
+
+
+def test_a_crashed_worker_marks_its_run_failed_and_the_others_finish(fig1, tmp_path):
+    plan, scene = fig1
+    tasks = plan_tasks(plan, scene, [0, 1, 2, 3, 4], 0, OPTIONS, tmp_path, load_scene(scene))
+    rows = {r["seed"]: r for r in run_local(tasks, 2, raise_or_die)}
+    assert sorted(rows) == [0, 1, 2, 3, 4]
+    assert rows[RAISING_SEED]["status"] == "crash"
+    assert "injected failure in scene-seed1" in rows[RAISING_SEED]["error"]
+    assert rows[DYING_SEED]["status"] == "crash"
+    assert "died" in rows[DYING_SEED]["error"]
+    for seed in (0, 3, 4):
+        assert rows[seed]["status"] == "done", rows[seed]
+    assert all(rows[s]["failure_stage"] == "crash" and not rows[s]["success"]
+               for s in (RAISING_SEED, DYING_SEED))  # fmt: skip
+
+
+def test_resume_runs_only_what_is_missing(fig1, tmp_path):
+    plan, scene = fig1
+    args = dict(seeds=[0, 1], layouts=1, options=OPTIONS, out=tmp_path, workers=2,
+                function=synthetic_row)  # fmt: skip
+    first = run_sweep(plan, scene, **args)
+    assert (first.ran, first.skipped) == (4, 0)
+    stored = json.loads((tmp_path / "trials.json").read_text())["rows"]
+    assert [(r["layout"], r["seed"]) for r in stored] == [(0, 0), (0, 1), (1, 0), (1, 1)]
+    again = run_sweep(plan, scene, **args)
+    assert (again.ran, again.skipped) == (0, 4)
+    shutil.rmtree(tmp_path / "runs" / "layout01-seed0")
+    third = run_sweep(plan, scene, **args)
+    assert (third.ran, third.skipped) == (1, 3)
+    assert (tmp_path / "runs" / "layout01-seed0" / "trial.json").is_file()
+    more = run_sweep(plan, scene, **{**args, "seeds": [0, 1, 2]})  # extending is resuming
+    assert (more.ran, more.skipped) == (2, 4)
+    assert len(more.rows) == 6
+    csv_lines = (tmp_path / "trials.csv").read_text().splitlines()
+    assert len(csv_lines) == 7 and csv_lines[0].startswith("run,seed,layout,status,success")
+
+
+def test_a_row_left_only_in_its_run_directory_is_adopted(fig1, tmp_path):
+    plan, scene = fig1
+    args = dict(seeds=[0, 1], options=OPTIONS, out=tmp_path, function=synthetic_row)
+    run_sweep(plan, scene, **args)
+    data = json.loads((tmp_path / "trials.json").read_text())
+    data["rows"] = data["rows"][:1]  # as if the sweep was killed before saving the second
+    (tmp_path / "trials.json").write_text(json.dumps(data))
+    again = run_sweep(plan, scene, **args)
+    assert (again.ran, again.skipped) == (0, 2) and len(again.rows) == 2
+
+
+def test_other_options_are_refused_unless_forced(fig1, tmp_path):
+    plan, scene = fig1
+    run_sweep(plan, scene, [0], out=tmp_path, options=OPTIONS, function=synthetic_row)
+    other = SweepOptions(max_time_s=2.0)
+    with pytest.raises(SweepMismatchError, match="max_time_s differ.*--force"):
+        run_sweep(plan, scene, [0], out=tmp_path, options=other, function=synthetic_row)
+    fresh = run_sweep(plan, scene, [0], out=tmp_path, options=other, force=True,
+                      function=synthetic_row)  # fmt: skip
+    assert (fresh.ran, fresh.skipped) == (1, 0)
+    assert json.loads((tmp_path / "trials.json").read_text())["config"]["max_time_s"] == 2.0
+
+
+def test_crashed_runs_are_kept_unless_retried(fig1, tmp_path):
+    plan, scene = fig1
+    args = dict(seeds=[0, 1, 2, 3], options=OPTIONS, out=tmp_path, workers=2,
+                function=raise_or_die)  # fmt: skip
+    first = run_sweep(plan, scene, **args)
+    assert first.ran == 4
+    assert sorted(r["seed"] for r in first.rows if r["status"] == "crash") == [1, 2]
+    summary = (tmp_path / "summary.md").read_text()
+    assert "### crash (2)" in summary and "injected failure" not in summary.split("### crash")[0]
+    assert run_sweep(plan, scene, **args).ran == 0
+    assert run_sweep(plan, scene, **args, retry_crashed=True).ran == 2
+
+
+def test_an_interrupted_sweep_keeps_every_finished_row(fig1, tmp_path):
+    plan, scene = fig1
+    seen = []
+
+    def stop_after_two(row, done, total):
+        if row is not None:
+            seen.append(row["key"])
+            if len(seen) == 2:
+                raise KeyboardInterrupt
+
+    args = dict(seeds=[0, 1, 2, 3], options=OPTIONS, out=tmp_path, function=synthetic_row)
+    cut = run_sweep(plan, scene, **args, progress=stop_after_two)
+    assert cut.interrupted and cut.ran == 2
+    stored = json.loads((tmp_path / "trials.json").read_text())["rows"]
+    assert sorted(r["key"] for r in stored) == sorted(seen)
+    rest = run_sweep(plan, scene, **args)
+    assert rest.skipped >= 2 and len(rest.rows) == 4
