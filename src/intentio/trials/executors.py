@@ -103,7 +103,7 @@ def run_dask(
         for task in tasks:
             futures[client.submit(function, task, pure=False, key=f"trial-{task.name}-"
                                   f"{task.key}-{id(futures):x}")] = task  # fmt: skip
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             task = futures[future]
             try:
                 yield future.result()
