@@ -28,6 +28,7 @@ from .tasks import RunTask
 
 RunFunction = Callable[[RunTask], dict]
 CLUSTER_HELP = "pip install 'intentio[cluster]' (dask.distributed)"
+CONNECT_TIMEOUT = "20s"  # to reach the scheduler: a busy one answers in far less
 
 
 class ClusterError(RuntimeError):
@@ -91,7 +92,7 @@ def run_dask(
     except ImportError as error:
         raise ClusterError(f"--dask needs dask.distributed: {CLUSTER_HELP}") from error
     try:
-        client = Client(address, timeout="20s", set_as_default=False)
+        client = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
     except (OSError, TimeoutError) as error:
         raise ClusterError(
             f"cannot reach the Dask scheduler at {address} ({error}); start one with "
