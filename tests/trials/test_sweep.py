@@ -70,3 +70,24 @@ def test_dask_localcluster_gives_the_same_rows(local_sweep, fig1, tmp_path):
                            dask=cluster.scheduler_address)  # fmt: skip
     assert remote.ran == 4
     assert outcomes(remote.rows) == outcomes(local.rows)
+
+
+@pytest.mark.slow
+def test_on_dask_a_raising_or_dying_run_is_a_crash_and_the_others_finish(fig1, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    from trial_functions import DYING_SEED, RAISING_SEED, raise_or_die
+
+    plan, scene = fig1
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:  # fmt: skip
+        address = cluster.scheduler_address
+        options = SweepOptions(max_time_s=SHORT)
+        result = run_sweep(plan, scene, [0, 1, 2, 3], 0, options, tmp_path, dask=address,
+                           function=raise_or_die)  # fmt: skip
+    rows = {r["seed"]: r for r in result.rows}
+    assert sorted(rows) == [0, 1, 2, 3]
+    assert "injected failure" in rows[RAISING_SEED]["error"]
+    assert rows[DYING_SEED]["status"] == "crash" and "KilledWorker" in rows[DYING_SEED]["error"]
+    # the first run finished before any death; a run queued beside the dying one on the same
+    # worker may be counted as its victim by Dask (see intentio.trials.executors)
+    assert rows[0]["status"] == "done"

@@ -11,7 +11,9 @@ Both yield rows as runs finish (streamed, in completion order) and never stop fo
 * :func:`run_dask` — ``dask.distributed``: one task per run submitted to the scheduler at
   ``address``, results taken with ``as_completed``. Dask reschedules a task whose worker died
   and gives up with ``KilledWorker`` after its ``allowed-failures``; that run is a ``crash``.
-  Needs the ``[cluster]`` extra.
+  Dask counts a death against every run on that worker, so a run queued beside the culprit
+  each time may be a ``crash`` too (``--retry-crashed`` repeats them). Needs the
+  ``[cluster]`` extra.
 """
 
 from __future__ import annotations
@@ -99,12 +101,12 @@ def run_dask(
             "'dask scheduler' and workers with 'dask worker ADDRESS --nthreads 1', or check "
             "the address"
         ) from error
-    futures = {}
+    futures: dict = {}
     try:
         for task in tasks:
-            futures[client.submit(function, task, pure=False, key=f"trial-{task.name}-"
-                                  f"{task.key}-{id(futures):x}")] = task  # fmt: skip
-        for future in as_completed(futures, loop=client.loop):
+            key = f"trial-{task.name}-{task.key}-{id(futures):x}"
+            futures[client.submit(function, task, pure=False, key=key)] = task
+        for future in as_completed(list(futures), loop=client.loop):
             task = futures[future]
             try:
                 yield future.result()
