@@ -94,13 +94,15 @@ def summary_markdown(rows: list[dict], config: dict, throughput: str = "",
     given = [r for r in rows if r["layout"] == GIVEN_SCENE]
     layouts = [r for r in rows if r["layout"] != GIVEN_SCENE]
     perturb = " · with --perturb" if config.get("perturb") else ""
-    lines += [
+    where = (["the scene file"] if given else []) + (
+        [f"{len({r['layout'] for r in layouts})} random layouts"] if layouts else []
+    )
+    jitter = f" (jitter {config['jitter_cm']:g} cm)" if config.get("jitter_cm") and layouts else ""
+    lines.append(
         f"- plan `{config['plan']}`, scene `{config['scene']}`; {len(rows)} runs: "
-        f"{len({r['seed'] for r in rows})} seeds × {len({r['layout'] for r in rows})} layouts "
-        f"({'the scene file and ' if given else ''}{len({r['layout'] for r in layouts})} random)"
-        + (f" (jitter {config['jitter_cm']:g} cm)" if config.get("jitter_cm") else "")
-        + f"{perturb}; at most {config['max_time_s']:g} s simulated per run",
-    ]
+        f"{len({r['seed'] for r in rows})} seeds on {' and '.join(where) or 'nothing'}{jitter}"
+        f"{perturb}; at most {config['max_time_s']:g} s simulated per run"
+    )
     if throughput:
         lines.append(f"- {throughput}")
     lines += ["", "## Success", "", "| runs | n | successes | rate | 95 % CI (Wilson) |",
@@ -144,6 +146,9 @@ def summary_markdown(rows: list[dict], config: dict, throughput: str = "",
             message = " ".join((r.get("failure_message") or "").split())
             link = (r["run"] if r["status"] == "crash"
                     else f"[{r['run']}]({r['run_dir']}/report.md)")  # fmt: skip
+            moved = r.get("perturbation") or {}
+            if moved.get("moved"):
+                message += f" (moved {moved['object']} at {moved['time_ms'] / 1000:.1f} s)"
             lines.append(f"- {link} ({r['ended']}): {message}")
     return "\n".join(lines) + "\n"
 
