@@ -8,7 +8,7 @@ from . import (  # noqa: F401  (register)
     dft,
     plan,
     run,
-    trials,  # noqa: F401  (register)
+    trials,
     world,
 )
 from .apps import app
