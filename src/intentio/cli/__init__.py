@@ -2,15 +2,7 @@
 
 from __future__ import annotations
 
-from . import (  # noqa: F401  (register)
-    agent_search,
-    agent_transport,
-    dft,
-    plan,
-    run,
-    trials,
-    world,
-)
+from . import agent_search, agent_transport, dft, plan, run, trials, world  # noqa: F401  (register)
 from .apps import app
 
 __all__ = ["app"]
