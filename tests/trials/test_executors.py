@@ -96,7 +96,7 @@ def test_an_interrupted_sweep_keeps_every_finished_row(fig1, tmp_path):
     plan, scene = fig1
     seen = []
 
-    def stop_after_two(row, done, total):
+    def stop_after_two(row, done, total, failed):
         if row is not None:
             seen.append(row["key"])
             if len(seen) == 2:

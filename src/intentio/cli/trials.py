@@ -79,21 +79,17 @@ def trials(
     if out.exists() and not out.is_dir():
         fail(f"--out {out} is a file; give a directory for the sweep")
     options = SweepOptions(max_time_s=max_time, perturb=perturb, jitter_cm=jitter)
-    failed = [0]
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                TextColumn("failed {task.fields[failed]}"), TimeElapsedColumn(),
                TextColumn("left"), TimeRemainingColumn())  # fmt: skip
     with Progress(*columns, console=console, transient=False) as bar:
         job = bar.add_task("runs", total=None, failed=0)
 
-        def progress(row: dict | None, done: int, total: int) -> None:
-            if row is not None and not row["success"]:
-                failed[0] += 1
-            if row is None:
-                bar.update(job, total=total, completed=done)
-                bar.reset(job, total=total, completed=done, failed=failed[0])
+        def progress(row: dict | None, done: int, total: int, failed: int) -> None:
+            if row is None:  # the start: the runs found finished count as done
+                bar.reset(job, total=total, completed=done, failed=failed)
             else:
-                bar.update(job, completed=done, failed=failed[0])
+                bar.update(job, completed=done, failed=failed)
 
         try:
             result = run_sweep(

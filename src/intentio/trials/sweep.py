@@ -22,7 +22,8 @@ from .store import TrialStore
 from .summary import write_summary
 from .tasks import RunTask, SweepOptions, options_hash, plan_tasks
 
-Progress = Callable[[dict | None, int, int], None]  # (row or None at start, done, total)
+# (the row just finished or None at the start, runs done, runs in all, failed runs among done)
+Progress = Callable[[dict | None, int, int, int], None]
 
 
 @dataclass
@@ -81,17 +82,19 @@ def run_sweep(
                                          keep_recordings, retry_crashed)  # fmt: skip
     store.save()  # the configuration (and any adopted rows) before the first run
     total, done, ran, interrupted = len(todo) + skipped, skipped, 0, False
+    again = {t.key for t in todo}  # a stored row of these is replaced by the new run
+    failed = sum(not r["success"] for k, r in store.rows.items() if k not in again)
     if progress is not None:
-        progress(None, done, total)
+        progress(None, done, total, failed)
     rows = run_dask(todo, dask, function) if dask else run_local(todo, workers, function)
     try:
         for row in rows:
             if row.get("ended") == "interrupted":
                 continue  # not a result; the next invocation runs it again
             store.add(row)
-            done, ran = done + 1, ran + 1
+            done, ran, failed = done + 1, ran + 1, failed + (not row["success"])
             if progress is not None:
-                progress(row, done, total)
+                progress(row, done, total, failed)
     except KeyboardInterrupt:
         interrupted = True
     finally:
