@@ -93,7 +93,10 @@ class TrialStore:
         return True
 
     def add(self, row: dict) -> None:
-        """Record a finished run and rewrite both files."""
+        """Record a finished run and rewrite both files (a row of the same run directory with
+        another key, e.g. of a layout the generator now draws otherwise, is replaced)."""
+        for key in [k for k, r in self.rows.items() if r["run"] == row["run"]]:
+            del self.rows[key]
         self.rows[row["key"]] = row
         self.save()
 

@@ -12,10 +12,12 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from intentio.world.layouts import random_layout, scene_yaml
+from intentio.plans import Plan, parse_plan_text
+from intentio.world.layouts import LayoutError, random_layout, scene_yaml
 from intentio.world.scene import Scene
 
 GIVEN_SCENE = 0  # layout index of the scene file itself; random layouts are 1..M
@@ -84,11 +86,63 @@ def run_key(plan_text: str, scene_text: str, seed: int, options: SweepOptions) -
     )  # fmt: skip
 
 
-def layouts(scene: Scene, count: int, jitter_cm: float | None) -> dict[int, Scene]:
-    """The given scene (index 0) and ``count`` random layouts of its objects (1..count)."""
+LAYOUT_ATTEMPTS = 50  # layouts drawn for one index before the plan is declared impossible
+ATTEMPT_STRIDE = 100_003  # seed of attempt j of layout k: k + j * stride (distinct streams)
+
+
+def goals_fit(plan: Plan, layout: Scene) -> bool:
+    """Whether every directional relational goal of ``plan`` ("left of O2") has room on the
+    table: the nearest place that satisfies it (one object width from the anchor along the
+    relation's axis) keeps the action's target on the table and within reach. A layout that
+    puts every such place off the table asks the impossible."""
+    from intentio.agent.evaluation import match_objects
+    from intentio.agent.parameters import RelationParameters
+    from intentio.agent.relations import spatial_relation
+    from intentio.world.scene import ARM_BASE, ARM_REACH
+
+    p = RelationParameters()
+    matches, _ = match_objects(plan, layout)
+    by_name = dict(zip(layout.names(), layout.objects))
+    half_x, half_y = layout.table.size[0] / 2, layout.table.size[1] / 2
+    for action in plan.actions.values():
+        ref = plan.objects.get(action.reference) if action.reference else None
+        if ref is None or not ref.is_location:
+            continue
+        relation = spatial_relation(ref.relation)
+        anchor, target = (
+            by_name.get(matches.get(ref.anchor)),
+            by_name.get(matches.get(action.target)),
+        )
+        if relation.direction is None or anchor is None or target is None:
+            continue
+        x = anchor.position[0] + p.object_width * math.cos(relation.direction)
+        y = anchor.position[1] + p.object_width * math.sin(relation.direction)
+        r = target.footprint_radius
+        if abs(x) + r > half_x or abs(y) + r > half_y or math.dist((x, y), ARM_BASE) > ARM_REACH:
+            return False
+    return True
+
+
+def layouts(
+    scene: Scene, count: int, jitter_cm: float | None, plan: Plan | None = None
+) -> dict[int, Scene]:
+    """The given scene (index 0) and ``count`` random layouts of its objects (1..count).
+
+    With ``plan``, layout k is the first of the draws k, k + stride, ... whose relational
+    goals fit on the table (:func:`goals_fit`)."""
     out = {GIVEN_SCENE: scene}
     for k in range(1, count + 1):
-        out[k] = random_layout(scene, seed=k, jitter_cm=jitter_cm)
+        for attempt in range(LAYOUT_ATTEMPTS):
+            layout = random_layout(scene, seed=k + attempt * ATTEMPT_STRIDE, jitter_cm=jitter_cm)
+            if plan is None or goals_fit(plan, layout):
+                break
+        else:
+            raise LayoutError(
+                scene.source, None, "objects",
+                f"no layout of {LAYOUT_ATTEMPTS} drawn for layout {k} leaves the plan's "
+                "relational goals on the table; use a bigger table or a smaller --jitter",
+            )  # fmt: skip
+        out[k] = layout
     return out
 
 
@@ -107,7 +161,8 @@ def plan_tasks(
     plan_text = plan_path.read_text(encoding="utf-8")
     scene_text = scene_path.read_text(encoding="utf-8")
     tasks = []
-    for k, layout in layouts(scene, layout_count, options.jitter_cm).items():
+    plan = parse_plan_text(plan_text, str(plan_path))
+    for k, layout in layouts(scene, layout_count, options.jitter_cm, plan).items():
         if k == GIVEN_SCENE:
             label, text = str(scene_path), scene_text
         else:
