@@ -39,10 +39,10 @@ def test_a_local_sweep_writes_every_run_and_the_tables(local_sweep):
     # 1 s is too short to finish anything: each run ends at the time limit, in a search
     assert {r["ended"] for r in rows} == {"max_time"}
     assert {r["failure_stage"] for r in rows} <= {"search", "relation"}
-    # the seeds choose different first actions (the plan's two branches); layouts do not
-    first = {r["seed"]: [a for a, t in r["actions"].items() if t["start_s"] is not None]
-             for r in rows}  # fmt: skip
-    assert first[0] != first[1]
+    # within the first second exactly one action has been selected, and no action is done
+    for r in rows:
+        started = [a for a, t in r["actions"].items() if t["start_s"] is not None]
+        assert len(started) == 1 and r["order"] == [], r
     for r in rows:
         run_dir = out / r["run_dir"]
         report = json.loads((run_dir / "report.json").read_text())
