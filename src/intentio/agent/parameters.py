@@ -95,8 +95,11 @@ class IndexMemoryParameters:
     inhibition_sigma: float = 5.0
     slice_inhibition: float = 0.1  # per unit of output summed over the slice
     # a write is a three-way AND: index (ridge over space) + location (ridge over indices) +
-    # gate (homogeneous); 2 each reaches -5 + 6 = +1 only where all three coincide
-    write_gain: float = 2.0
+    # gate (homogeneous); 2.2 each reaches -5 + 6.6 = +1.6 only where all three coincide (two
+    # give -0.6). 2.0 (+1) needed the three together for ~100 ms, longer than a match holds
+    # the attended object in the closed loop (the FVF is released ~40 ms after the match);
+    # 2.2 writes in 60 ms (scripted test: sigma 2.5 spot, 60 ms of index + location first)
+    write_gain: float = 2.2
     # reading: the boosted slice's stored peak reaches -5 + 3 + 3 = +1 in the read-out
     readout_tau: float = 20.0
     readout_memory_gain: float = 3.0
@@ -678,15 +681,20 @@ class PerceptionParameters:
     fvf_excitation: float = 4.0
     fvf_sigma: float = 2.0
     fvf_global_inhibition: float = -0.05  # one FVF peak (~40 samples) costs -2 elsewhere
-    # the attended *place* (index memory's write location): the FVF's mass collected at the
-    # footprint centre of the object each retinal sample shows, relative to the largest, then
-    # blurred to an object-sized spot (samples of the 1 cm table grid). Where the FVF spills
-    # onto a neighbour that touches the fixated object in the image, the neighbour gets only
-    # its smaller share (below the write's AND), not a place between the two
-    place_sigma: float = 1.5
-    # relative mass ** 2: a neighbour with 60 % of the fixated object's mass gets 0.36, below
-    # the write's AND (-5 + 2 + 2 + 2 x 0.36 < 0)
+    # the attended *place* (index memory's write location): where the attended object stands,
+    # its footprint centre from depth, not the part of it the FVF covers (a plate is wider
+    # than the fovea: the FVF's centroid lies towards the fixation). Each object at the fovea
+    # gets the FVF's largest value on it times its share of the FVF, (mass / the largest
+    # mass) ** 2: where the FVF spills onto a neighbour that touches the fixated object in the
+    # image, a neighbour with 60 % of its mass gets 0.36, below the write's AND
+    # (-5 + 2.2 x (2 + 0.36) < 0), and no place forms between the two
     place_contrast: float = 2.0
+    # shares are relative to at least this mass (FVF output summed over ~3 samples, less than
+    # any object's foreground): the sigmoid's tails alone, at rest, weigh nothing
+    place_min_mass: float = 3.0
+    # the spot at the footprint centre (samples of the 1 cm table grid): index memory writes
+    # a spot of 2.5 within 60 ms (1.5 needed more than 200 ms)
+    place_sigma: float = 2.5
     # per attended sample: an FVF peak covers ~15-80 samples, the vision front end's hue
     # code is ~0.4 per sample (saturation-weighted, split over two hue samples)
     feature_gain: float = 0.6
@@ -802,8 +810,16 @@ class AgentParameters:
     """The whole agent: the sub-networks' parameter sets, the Euler step, the control period
     and the seed. One seed drives every noise source of the run (and nothing else)."""
 
-    dt: float = 5.0  # ms; tau >= 20 ms everywhere
+    # ms; tau >= 20 ms everywhere (dt / tau <= 0.25). 10 ms halves the engine's cost, and
+    # Figure 1 seed 1 succeeds with it, but on the merged agent seeds 0 and 3 stalled in their
+    # first search (no saccade after a mismatch), so 5 ms stays until the loop is retuned
+    dt: float = 5.0
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
+    # ms between camera images (a multiple of control_period); between images the retinal
+    # inputs are held and the body and camera angles are still sensed every period. 40 ms
+    # (25 Hz) makes the run ~1.3x faster and Figure 1 seed 1 succeeds, but it stalled seeds 0
+    # and 3 together with dt 10 ms; every tick (50 Hz) is what perception was tuned with
+    vision_period: float = 20.0
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
@@ -828,3 +844,15 @@ class AgentParameters:
     # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
     # were never looked at again and the search failed) ...
     recall_gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name, value, unit in (
+            ("control_period", self.control_period, self.dt),
+            ("vision_period", self.vision_period, self.control_period),
+        ):
+            ratio = value / unit
+            if not (value > 0 and ratio >= 1 and abs(ratio - round(ratio)) < 1e-9):
+                raise ValueError(
+                    f"AgentParameters: {name} ({value} ms) must be a positive whole multiple "
+                    f"of {'dt' if name == 'control_period' else 'control_period'} ({unit} ms)"
+                )

@@ -32,9 +32,11 @@ from .values import (
 
 
 def convolution_needs_element(ctx, step: Step) -> bool:
-    """A Convolution whose kernel comes through other steps convolves two signals."""
+    """A Convolution whose kernel comes through other steps (or is the sum of several
+    connections, as files written before the kernel's Sum step have it) convolves two
+    signals."""
     kernels = ctx.operands(step.name, "kernel")
-    return bool(kernels) and not ctx.is_element_output(*kernels[0])
+    return len(kernels) > 1 or (bool(kernels) and not ctx.is_element_output(*kernels[0]))
 
 
 def read_kernel_convolution(step: Step, path: str) -> KernelConvolution:
@@ -55,9 +57,11 @@ def multiply_needs_element(ctx, step: Step) -> bool:
     return ctx.multiply_carrier(step.name, ctx.operands(step.name, None)) is None
 
 
-def read_product(step: Step, path: str) -> Product:
-    """cedar's ComponentMultiply as an element (see :func:`multiply_needs_element`)."""
-    return Product(step.name)
+def read_product(step: Step, path: str, operands: int = 0) -> Product:
+    """cedar's ComponentMultiply as an element (see :func:`multiply_needs_element`): one slot
+    per connection into its ``operands`` (the loader routes each path to the slot of the
+    connection it arrives through), so an operand fed by several paths is their sum."""
+    return Product(step.name, operands)
 
 
 def write_product(e: Product) -> dict:
