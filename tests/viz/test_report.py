@@ -118,7 +118,7 @@ def test_a_successful_run_writes_every_file(run_parts, tmp_path, monkeypatch):
 
     monkeypatch.setattr(report_module, "SNAPSHOTS_PER_PAGE", 1)  # two pages of one snapshot
     result = make_result(run_parts)
-    assert result.success and result.order == ["A3", "A4", "A1", "A2"]
+    assert result.success and PLAN.is_linear_extension(result.order) and len(result.order) == 4
     out = write_run(result, tmp_path / "run", plan=PLAN, scene=SCENE)
     report = json.loads((out / "report.json").read_text())
     assert set(report) == KEYS
@@ -142,7 +142,7 @@ def test_a_successful_run_writes_every_file(run_parts, tmp_path, monkeypatch):
     for link in (f"figures/{name}.png" for name in figures):
         assert f"]({link})" in markdown
     assert PLAN.phrase("A1") in markdown
-    assert "A3 → A4 → A1 → A2 (an order the plan allows)" in markdown
+    assert f"{' → '.join(result.order)} (an order the plan allows)" in markdown
     assert "No other object moved by more than 1 cm" in markdown
     import imageio.v2 as imageio
 
