@@ -15,7 +15,8 @@ Spaces (MODEL.md 4.2, 4.3; sizes from :class:`PerceptionParameters`):
   selects one candidate also among small objects (per-sample global inhibition, balanced for a
   peak's own samples by a broad excitation). The
   host moves retinal maps onto the table each control tick through the camera model
-  (``table.saliency``, ``table.guidance``, ``attended_location``: a per-sample coordinate
+  (``table.saliency``, ``table.guidance``, ``attended_location``, and ``attended_place``: the
+  attended object's footprint centre, index memory's write location; a per-sample coordinate
   transform of a sensor map or of a field output into an ExternalInput, see
   :mod:`.interface`).
 * **features**: ``cue_colour`` / ``attended_colour`` (cyclic hue), ``cue_shape`` /
