@@ -105,12 +105,6 @@ def test_absent_object_ends_with_a_search_diagnosis():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    reason="known failure: the first search (red cube, far right of the table, out of the first "
-    "views) ends in the search failure node after ~1.5 s; perception in the closed loop does "
-    "not yet look beyond what it has seen",
-    strict=False,
-)
 def test_three_independent_actions_on_another_scene():
     from intentio.agent.run import run_plan
 
