@@ -55,21 +55,13 @@ from .concepts import PREFIX, ConceptualStructure, build_conceptual_structure
 from .height_memory import HeightMemory, build_height_memory, recall_over_objects
 from .index_memory import IndexMemory, build_index_memory, recall_over_indices
 from .motor import Motor, build_motor
+from .motor.interface import BODY_SENSORS
 from .parameters import AgentParameters
 from .perception import Perception, build_perception, concept_to_hue
 from .ports import InputPort, OutputPort, wire
 from .relations import Relations, build_relations, relation_selection
 from .scene_memory import SceneMemory, build_scene_memory, recall_on_table_grid
 from .table_grid import TableGrid
-
-MOTOR_SENSORS = (
-    "end_effector",
-    "end_effector_rows",
-    "end_effector_cols",
-    "motion",
-    "aperture",
-    "holding",
-)
 
 
 @dataclass(frozen=True)
@@ -112,7 +104,7 @@ def build_agent(
     roles = _add_roles(arch, p, n_o)
     vacancy = arch.add(ExternalInput("sensor.vacancy", grid.shape)).name
     sensors = {}
-    for name in MOTOR_SENSORS:
+    for name in BODY_SENSORS:
         sensors[name] = arch.add(ExternalInput(f"sensor.{name}", motor.inputs[name].shape)).name
 
     c, ci = concepts.outputs, concepts.inputs

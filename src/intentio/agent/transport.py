@@ -31,7 +31,13 @@ from intentio.world import Scene, World
 from .events import EventLog, Probe
 from .index_memory import IndexMemory, build_index_memory, recall_over_indices
 from .motor import SEQUENCE, Motor, build_motor
-from .motor.interface import encode_body, encode_height, gaussian_on_grid, motor_command
+from .motor.interface import (
+    BODY_SENSORS,
+    encode_body,
+    encode_height,
+    gaussian_on_grid,
+    motor_command,
+)
 from .parameters import TransportParameters
 from .ports import OutputPort, wire
 from .relations import Relations, build_relations, spatial_relation
@@ -49,14 +55,6 @@ STAND_IN = (
     "read from the scene file and written into index memory (as the visual search would); "
     "the task, relation concept and role indices are held by a stand-in for the conceptual "
     "structure; the other objects' footprints (from the scene file) stand in for scene memory"
-)
-SENSORS = (
-    "end_effector",
-    "end_effector_rows",
-    "end_effector_cols",
-    "motion",
-    "aperture",
-    "holding",
 )
 
 
@@ -143,7 +141,7 @@ def build_transport(
     for name, shape in (("index", (n_o,)), ("location", grid.shape), ("gate", ())):
         arch.add(ExternalInput(f"standin.write_{name}", shape))
         wire(arch, OutputPort(f"standin.write_{name}"), memory.inputs[name])
-    for name in SENSORS:
+    for name in BODY_SENSORS:
         arch.add(ExternalInput(f"sensor.{name}", motor.inputs[name].shape))
         wire(arch, OutputPort(f"sensor.{name}"), motor.inputs[name])
     wire(arch, memory.outputs["recall.reach"], motor.inputs["recall"])

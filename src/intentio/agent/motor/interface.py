@@ -72,6 +72,17 @@ def encode_height(p: ArmParameters, height: float) -> np.ndarray:
     return np.exp(-0.5 * ((x - sample) / p.height_sigma) ** 2)
 
 
+# the motor sub-network's sensor input ports, the keys of :func:`encode_body`
+BODY_SENSORS = (
+    "end_effector",
+    "end_effector_rows",
+    "end_effector_cols",
+    "motion",
+    "aperture",
+    "holding",
+)
+
+
 def encode_body(
     grid: TableGrid,
     p: MotorParameters,
