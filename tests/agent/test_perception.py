@@ -31,6 +31,7 @@ def network(cue=(None, None), task=True, prefix="perception.", backend="numpy"):
     wire(arch, OutputPort(prefix + "test.task"), perception.inputs["task"])
     arch.add(ExternalInput(prefix + "test.recall", GRID.shape))
     wire(arch, OutputPort(prefix + "test.recall"), perception.inputs["recall"])
+    arch[perception.sensors["table.view"]].value = np.ones(GRID.shape)  # all of it seen
     return arch, perception
 
 
@@ -133,6 +134,24 @@ def test_failure_node_ends_a_search_with_nothing_to_find():
     arch.run(duration=200.0)
     assert out(arch, perception, "saccade.intention") < 0.5
     assert out(arch, perception, "failure") > 0.5  # stays: the search is over
+
+
+def test_a_search_with_nothing_in_view_looks_where_it_has_not_looked():
+    # the far third of the table was never in view: the search does not fail, it saccades
+    # there; once that part has been in view too, it fails
+    arch, perception = network(cue=("orange", "cube"))
+    view = np.ones(GRID.shape)
+    view[GRID.to_samples(0.1, 0.0)[0].astype(int) :, :] = 0.0
+    arch[perception.sensors["table.view"]].value = view
+    arch.run(duration=800.0)
+    assert out(arch, perception, "failure") < 0.5
+    target = out(arch, perception, "saccade.target")
+    assert target.max() > 0.5
+    x, _ = GRID.centroid(target)
+    assert x > 0.1
+    arch[perception.sensors["table.view"]].value = np.ones(GRID.shape)
+    arch.run(duration=1000.0)
+    assert out(arch, perception, "failure") > 0.5
 
 
 def test_builder_contract_prefixes_ports_and_rest():

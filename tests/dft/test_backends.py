@@ -265,3 +265,18 @@ def test_stacked_laterals_and_convolution_couplings_run_in_the_interpreter():
     kinds = set(fast._stepper.ops[:, 0])
     assert {numba_kernels.BROADCAST, numba_kernels.REDUCE_AXIS} <= kinds
     assert numba_kernels.SCATTER not in kinds and numba_kernels.GATHER not in kinds
+
+
+def test_the_interpreters_logistic_matches_scipy_to_a_few_ulp():
+    from scipy.special import expit
+
+    from intentio.dft.numba_kernels import _logistic
+
+    u = np.concatenate([np.linspace(-250.0, 250.0, 200_001), [-1e6, 1e6, 0.0]])
+    fast = np.empty_like(u)
+    _logistic(u, fast, 0.25, 3.0)
+    exact = expit((u - 0.25) * 3.0)
+    normal = exact > 1e-300
+    assert np.max(np.abs(fast - exact)[normal] / exact[normal]) < 1e-15
+    assert np.all(np.abs(fast - exact)[~normal] < 1e-300)
+    assert fast[-3] < 1e-300 and fast[-2] == 1.0

@@ -329,6 +329,10 @@ class RelationParameters:
     occupancy_gain: float = 6.0
     occupancy_inhibition: float = 12.0
     occupancy_sigma: float = 0.025
+    # the table's edge: no placement centre within 6 cm of it (a banana, 6.3 cm from its
+    # centre to its tips, placed right of a plate near the edge fell off the table)
+    edge_margin: float = 0.06
+    edge_inhibition: float = 10.0
     # -- CoS node: on while the location field holds a peak --------------------------------
     # slow: the CoS rises ~125 ms after the first peak, when the competition between places
     # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
@@ -609,6 +613,15 @@ class PerceptionParameters:
     priority_broad_sigma: float = 6.0
     priority_noise: float = 0.2  # breaks ties between equal objects; more lets a peak wander
     saliency_gain: float = 6.0  # a seen object alone: -5 + 6 = +1, free viewing picks it up
+    # the table never in view: spots every 10 cm, -5 + 7 x 0.94 = +1.6 in the explore field
+    # while not yet seen (5.5 stayed just below 0: ten equal spots held each other down),
+    # -8.4 once seen; its one selected peak is a candidate of -5 + 5.5 = +0.5 in the priority
+    # map, weaker than any object seen (+1)
+    explore_spacing: float = 0.10
+    explore_sigma: float = 2.0  # samples
+    explore_lattice_gain: float = 7.0
+    explore_viewed_inhibition: float = 10.0
+    explore_gain: float = 5.5
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
     trace_build: float = 40.0

@@ -70,7 +70,50 @@ def _minimum(x):
     return best
 
 
-@numba.njit(cache=True, nogil=True)
+# exp by range reduction x = k ln2 + r (|r| <= ln2/2) and a degree-13 Taylor polynomial of
+# exp(r) (truncation error < 5e-18), with 2**k put into the exponent bits. Unlike
+# math.exp (a libm call per element) the loops vectorise: 4.5 instead of 9 ns per logistic.
+LN2_HIGH = 6.93147180369123816490e-01
+LN2_LOW = 1.90821492927058770002e-10
+LOG2E = 1.4426950408889634
+ROUNDING = 6755399441055744.0  # 2**52 + 2**51: adding it rounds to an integer in the low bits
+ROUNDING_BITS = np.array([ROUNDING]).view(np.int64)[0]
+CHUNK = 256
+EXP_TAYLOR = tuple(1.0 / math.factorial(i) for i in range(13, -1, -1))  # Horner order
+# contraction to FMAs but no reassociation, which would undo the rounding trick
+_NO_REASSOC = {"contract", "nnan", "ninf", "nsz", "arcp"}
+
+
+@numba.njit(cache=True, nogil=True, fastmath=_NO_REASSOC, error_model="numpy")
+def _logistic(s, d, threshold, beta):
+    """``d = 1 / (1 + exp(-beta (s - threshold)))``; exp's argument is clipped to
+    [-708, 709], where the logistic is 1 or 0 to double precision anyway."""
+    n = s.size
+    power = np.empty(CHUNK)
+    power_bits = power.view(np.int64)
+    rounded = np.empty(CHUNK)
+    rounded_bits = rounded.view(np.int64)
+    for start in range(0, n, CHUNK):
+        m = min(CHUNK, n - start)
+        x_in = s[start : start + m]
+        out = d[start : start + m]
+        for i in range(m):
+            x = min(max(-((x_in[i] - threshold) * beta), -708.0), 709.0)
+            y = x * LOG2E + ROUNDING
+            k = y - ROUNDING
+            r = (x - k * LN2_HIGH) - k * LN2_LOW
+            e = EXP_TAYLOR[0]
+            for c in EXP_TAYLOR[1:]:
+                e = e * r + c
+            power[i] = e
+            rounded[i] = y
+        for i in range(m):
+            power_bits[i] += (rounded_bits[i] - ROUNDING_BITS) << 52
+        for i in range(m):
+            out[i] = 1.0 / (1.0 + power[i])
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def run_program(M, ops, fops, idx, mats, noise, steps, time_base, first_step, dt):  # noqa: C901
     """Execute ``steps`` steps of the program; noise row ``i`` belongs to step ``i``.
 
@@ -218,8 +261,7 @@ def run_program(M, ops, fops, idx, mats, noise, steps, time_base, first_step, dt
                         x = s[i] - threshold
                         d[i] = x / (abs(x) + inverse_beta) * 0.5 + 0.5
                 elif kind == EXP_SIGMOID:
-                    for i in range(n):
-                        d[i] = 1.0 / (1.0 + math.exp(-((s[i] - threshold) * beta)))
+                    _logistic(s, d, threshold, beta)
                 elif kind == SEMILINEAR:
                     for i in range(n):
                         d[i] = threshold if s[i] < threshold else threshold + beta * s[i]

@@ -182,6 +182,7 @@ class PerceptionInterface:
         self._set("fovea.height", self.height_code(features.height[fovea], saliency[fovea]))
         object_seen = (saliency >= self.params.object_fraction).astype(float)
         self._set("table.saliency", self.to_table(object_seen, xy))
+        self._set("table.view", self.to_table(np.ones(saliency.shape), xy))
         self._set("table.guidance", self.to_table(self._output("guidance"), self.periphery(xy)))
         fvf = self._output("fvf")
         self._set("attended_location", self.to_table(fvf, xy[fovea]))

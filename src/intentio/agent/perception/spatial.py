@@ -4,9 +4,31 @@ return, and the saccade behaviour that turns the priority peak into a fixation. 
 
 from __future__ import annotations
 
-from intentio.dft import ComponentMultiply, Convolution, Preshape
+import numpy as np
 
+from intentio.dft import ComponentMultiply, Convolution, ExternalInput, Preshape
+
+from ..table_grid import TableGrid
 from .parts import Parts, expand, gain, gauss, peak
+
+
+def spot_lattice(grid: TableGrid, spacing: float, sigma: float) -> np.ndarray:
+    """Unit Gaussian spots (``sigma`` in samples) on a square lattice of ``spacing`` metres
+    over the table grid, the lattice centred on the table."""
+    rows, cols = np.indices(grid.shape)
+    out = np.zeros(grid.shape)
+    step = spacing / grid.resolution
+    centres_r = _centred(grid.rows, step)
+    centres_c = _centred(grid.cols, step)
+    for r in centres_r:
+        for c in centres_c:
+            out = np.maximum(out, np.exp(-((rows - r) ** 2 + (cols - c) ** 2) / (2 * sigma**2)))
+    return out
+
+
+def _centred(n: int, step: float) -> np.ndarray:
+    count = max(1, int(n // step))
+    return (n - 1) / 2 + (np.arange(count) - (count - 1) / 2) * step
 
 
 def add_priority(b: Parts) -> None:
@@ -27,6 +49,28 @@ def add_priority(b: Parts) -> None:
     b.arch.add(Preshape(b.name("seen"), table, p.trace_build, p.trace_decay))
     b.link("table.saliency", "seen")
     b.link("seen", "priority", gain(p.saliency_gain))
+    # where the camera has never looked (beyond the paper): a lattice of spots over the table,
+    # minus the trace of the table seen in view, selected one at a time by the explore field;
+    # its peak is a weak candidate of the priority map, so with every visible candidate
+    # inspected the search looks where it has not looked yet, and fails only when the whole
+    # table has been in view
+    b.arch.add(Preshape(b.name("viewed"), table, p.trace_build, p.trace_decay))
+    b.link("table.view", "viewed")
+    lattice = b.arch.add(ExternalInput(b.name("explore.lattice"), table))
+    lattice.value = spot_lattice(b.grid, p.explore_spacing, p.explore_sigma)
+    b.field(
+        "explore",
+        table,
+        kernels=[
+            gauss(p.priority_excitation, p.priority_sigma, 2),
+            gauss(p.priority_broad_excitation, p.priority_broad_sigma, 2),
+        ],
+        glob=p.priority_global_inhibition,
+        noise=p.priority_noise,
+    )
+    b.link("explore.lattice", "explore", gain(p.explore_lattice_gain))
+    b.link("viewed", "explore", gain(-p.explore_viewed_inhibition))
+    b.link("explore", "priority", gain(p.explore_gain))
     b.link("table.guidance", "priority", gain(p.guidance_gain))
     b.field(
         "ior", table, tau=p.ior_tau, kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)]
