@@ -198,23 +198,6 @@ def test_occupied_place_is_skipped(fast_backend):
     assert arch[relations.outputs["cos"].element].output > 0.9
 
 
-def test_a_place_beside_a_reference_near_the_edge_keeps_off_the_edge(fast_backend):
-    # right of a plate 18 cm from the right edge: the preferred place (15 cm right of it)
-    # lies 3 cm from the edge; the placement moves in, still right of the plate
-    reference = (0.05, -0.07)
-    arch, relations = scripted(fast_backend)
-    arch["test.reference"].value = disc(reference, PARAMS.reference_radius)
-    arch["test.occupied"].value = disc(reference, 0.07)
-    select(arch, "right_of")
-    arch.run(duration=1000.0)
-    found = peaks(arch[relations.outputs["location"].element].output)
-    assert len(found) == 1
-    right_edge = GRID.y_min
-    assert found[0][1] - right_edge >= PARAMS.edge_margin - GRID.resolution
-    assert_placed("right_of", found[0], reference)
-    assert relation_holds("right_of", found[0], reference)
-
-
 @pytest.mark.parametrize(
     "relation, boost, reference",
     [(None, 1.0, True), ("left_of", 0.0, True), ("left_of", 1.0, False)],

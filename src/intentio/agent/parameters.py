@@ -329,10 +329,6 @@ class RelationParameters:
     occupancy_gain: float = 6.0
     occupancy_inhibition: float = 12.0
     occupancy_sigma: float = 0.025
-    # the table's edge: no placement centre within 6 cm of it (a banana, 6.3 cm from its
-    # centre to its tips, placed right of a plate near the edge fell off the table)
-    edge_margin: float = 0.06
-    edge_inhibition: float = 10.0
     # -- CoS node: on while the location field holds a peak --------------------------------
     # slow: the CoS rises ~125 ms after the first peak, when the competition between places
     # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written

@@ -27,9 +27,7 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
 ``location`` (rows x cols, selective: local excitation, global inhibition)
     reference * template (``FieldConvolution``, the neural coordinate transform: the template
     moved to the reference, "the region left of the plate"), minus the blurred occupancy (the
-    placed object's centre keeps its radius away from other objects), minus a band along the
-    table's edge (``table_edge``, a constant input: a placed object must not hang over the
-    edge), plus the Place boost
+    placed object's centre keeps its radius away from other objects), plus the Place boost
     (input ``boost``, 0-D). The transform alone stays below threshold; with the boost one
     peak forms.
 ``cos`` (node)
@@ -55,7 +53,6 @@ from intentio.dft import (
     Architecture,
     Convolution,
     ExpSigmoid,
-    ExternalInput,
     FieldConvolution,
     GaussKernel,
     NeuralField,
@@ -180,16 +177,6 @@ def distance_to_ideal(
     return spatial_relation(relation).distance_to_ideal(_offset(target_xy, reference_xy), p)
 
 
-def edge_band(grid: TableGrid, margin: float) -> np.ndarray:
-    """1 on the table grid's samples closer than ``margin`` (m) to the table's edge, else 0."""
-    rows, cols = np.indices(grid.shape)
-    x, y = grid.to_metres(rows, cols)
-    x_max = grid.x_min + grid.rows * grid.resolution
-    y_max = grid.y_min + grid.cols * grid.resolution
-    room = np.minimum.reduce([x - grid.x_min, x_max - x, y - grid.y_min, y_max - y])
-    return (room < margin).astype(float)
-
-
 def template_offsets(grid: TableGrid, params: RelationParameters) -> tuple[np.ndarray, np.ndarray]:
     """Offsets (dx, dy) m of the template field's samples; the centre sample is zero offset
     (rows along x, columns along y, as the table grid)."""
@@ -291,9 +278,6 @@ def build_relations(
     blur = Convolution(GaussKernel(1.0, sigmas=(p.occupancy_sigma / grid.resolution,) * 2))
     arch.connect(reference, occupancy, StaticGain(-p.occupancy_gain))
     arch.connect(occupancy, location, blur, StaticGain(-p.occupancy_inhibition))
-    edge = arch.add(ExternalInput(prefix + "table_edge", grid.shape))
-    edge.value = edge_band(grid, p.edge_margin)
-    arch.connect(edge, location, StaticGain(-p.edge_inhibition))
     arch.connect(location, cos, Projection((None, None), (), "max"), StaticGain(p.cos_gain))
     weights = p.template_gain * templates.reshape(count, -1).T
     inputs = {
