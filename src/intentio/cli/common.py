@@ -210,3 +210,15 @@ def count_peaks(activation) -> int:
     """Number of supra-threshold runs in a 1-D activation."""
     above = (activation > 0).astype(int)
     return int(((above[1:] - above[:-1]) == 1).sum() + above[0])
+
+
+def require_files(**paths: Path) -> None:
+    """Fail with a located message unless every path (by label) is a file; a relative path
+    is also shown resolved, as the examples are found from the repository's root."""
+    for label, path in paths.items():
+        if not path.is_file():
+            where = "" if path.is_absolute() else f" (looked in {Path.cwd()})"
+            fail(
+                f"{label} file {path} does not exist{where}; give its path, or run from the "
+                "intentio repository's root for the examples/ defaults"
+            )

@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from .apps import app
-from .common import console, fail, finite, output_directory
+from .common import console, fail, finite, output_directory, require_files
 
 DEFAULT_PLAN = Path("examples/fig1/plan.yaml")
 DEFAULT_SCENE = Path("examples/fig1/scene.yaml")
@@ -36,9 +36,7 @@ def run(
     from intentio.agent.run import run_plan
     from intentio.viz.report import write_run
 
-    for label, path in (("plan", plan), ("scene", scene)):
-        if not path.is_file():
-            fail(f"{label} file {path} does not exist")
+    require_files(plan=plan, scene=scene)
     if out is None:
         stamp = time.strftime("%Y%m%d-%H%M%S")
         out = Path("runs") / f"{plan.parent.name or plan.stem}-seed{seed}-{stamp}"

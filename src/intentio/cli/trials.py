@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from .apps import app
-from .common import console, fail, finite
+from .common import console, fail, finite, require_files
 from .run import DEFAULT_PLAN, DEFAULT_SCENE
 
 
@@ -67,9 +67,7 @@ def trials(
     from intentio.trials import ClusterError, SweepMismatchError, SweepOptions, run_sweep
     from intentio.world.layouts import LayoutError
 
-    for label, path in (("plan", plan), ("scene", scene)):
-        if not path.is_file():
-            fail(f"{label} file {path} does not exist")
+    require_files(plan=plan, scene=scene)
     if dask is not None and workers != 1:
         fail("--workers is for local runs; with --dask the cluster's workers run them")
     if dask is not None and "://" not in dask:
