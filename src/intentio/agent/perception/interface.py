@@ -6,13 +6,15 @@ Per control tick :meth:`PerceptionInterface.sense` writes
 * the retinal maps of the vision front end (``RetinalFeatures``: saliency, hue, shape, and
   height as a population code weighted by saliency): block means for the periphery (half
   resolution), the central window for the fovea;
-* three **coordinate transforms of retinal maps onto the table plane**, done on the host
+* four **coordinate transforms of retinal maps onto the table plane**, done on the host
   because the transform changes with every camera pose: each retinal sample goes to the table
   cell under it (``table_xy`` from depth and the camera model), keeping the largest value per
   cell (then a 3x3 grey closing fills the cells between samples without growing a blob).
   Transformed are the saliency map (as "object seen here": saliency >= ``object_fraction``)
   (a sensor map), the ``guidance`` field's output (-> ``table.guidance``) and the FVF's output
-  (-> ``attended_location``). The two field outputs are those of the previous tick (one control
+  (-> ``attended_location``), and the camera's footprint itself (ones, -> ``table.view``: the
+  table in view, the explore field's memory of where the camera has looked). The two field
+  outputs are those of the previous tick (one control
   period, 20 ms, of delay), as a coupling with a pose-dependent weight matrix would give;
 * the sensed gaze point: where the optical axis meets the plane at the fixation height, as a
   unit Gaussian on the table grid (the saccade CoS field's sensor input);
