@@ -31,12 +31,13 @@ def _centred(n: int, step: float) -> np.ndarray:
     return (n - 1) / 2 + (np.arange(count) - (count - 1) / 2) * step
 
 
-def add_priority(b: Parts) -> None:
-    """Priority map, the seen trace and the IOR field with its trace (table plane)."""
-    p, table = b.p, b.table
+def _add_selective(b: Parts, name: str) -> None:
+    """A table-plane field that selects one candidate, also among small objects (per-sample
+    global inhibition balanced for a peak's own samples by a broad excitation)."""
+    p = b.p
     b.field(
-        "priority",
-        table,
+        name,
+        b.table,
         kernels=[
             gauss(p.priority_excitation, p.priority_sigma, 2),
             gauss(p.priority_broad_excitation, p.priority_broad_sigma, 2),
@@ -44,6 +45,12 @@ def add_priority(b: Parts) -> None:
         glob=p.priority_global_inhibition,
         noise=p.priority_noise,
     )
+
+
+def add_priority(b: Parts) -> None:
+    """Priority map, the seen trace and the IOR field with its trace (table plane)."""
+    p, table = b.p, b.table
+    _add_selective(b, "priority")
     # where salient things were seen: a trace of the table saliency, so an object stays a
     # candidate after the camera has turned away (MODEL.md 4.1's spatial memory, minimal)
     b.arch.add(Preshape(b.name("seen"), table, p.trace_build, p.trace_decay))
@@ -58,16 +65,7 @@ def add_priority(b: Parts) -> None:
     b.link("table.view", "viewed")
     lattice = b.arch.add(ExternalInput(b.name("explore.lattice"), table))
     lattice.value = spot_lattice(b.grid, p.explore_spacing, p.explore_sigma)
-    b.field(
-        "explore",
-        table,
-        kernels=[
-            gauss(p.priority_excitation, p.priority_sigma, 2),
-            gauss(p.priority_broad_excitation, p.priority_broad_sigma, 2),
-        ],
-        glob=p.priority_global_inhibition,
-        noise=p.priority_noise,
-    )
+    _add_selective(b, "explore")  # as selective as the priority map
     b.link("explore.lattice", "explore", gain(p.explore_lattice_gain))
     b.link("viewed", "explore", gain(-p.explore_viewed_inhibition))
     b.link("explore", "priority", gain(p.explore_gain))
