@@ -74,12 +74,15 @@ def test_ctrl_c_during_a_save_is_reported_and_leaves_the_old_file(tmp_path, monk
 
 def test_sigint_inside_a_write_is_raised_after_it(tmp_path):
     target = tmp_path / "data.bin"
+    # the handler in force before (Python's default, or SIG_IGN in a job started in the
+    # background by a non-interactive shell) must be the one in force after
+    before = signal.getsignal(signal.SIGINT)
     with pytest.raises(KeyboardInterrupt), atomic_path(target) as tmp:
         os.kill(os.getpid(), signal.SIGINT)  # arrives while "C code" writes
         tmp.write_bytes(b"complete")
     assert target.read_bytes() == b"complete"  # the write finished before the interrupt
     assert sorted(p.name for p in tmp_path.iterdir()) == ["data.bin"]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGINT) is before
 
 
 def test_temporaries_of_a_killed_save_are_cleaned(tmp_path):
