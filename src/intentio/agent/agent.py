@@ -24,7 +24,8 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
 * **Transport's task** waits for both roles (``roles`` node array, one node per action concept:
   the produced action AND two found roles, as the paper's "target searched, then reference,
   then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
-* **occupied places** for the relation network: scene memory's memory summed over hue.
+* **occupied places** for the relation network: perception's last view of the table (every
+  object that was in view, attended or not; a place seen bare since is free).
 * **grasp yaw**: the gripper keeps its default yaw (no orientation is perceived yet).
 * **anchors**: the relation network reads the anchor's place from index memory; an anchor not
   yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
@@ -131,9 +132,8 @@ def build_agent(
     wire(arch, c["object"], scene.inputs["cue_hue"], WeightMatrix(hue_cue))
     wire(arch, scene.outputs["recall"], pi["recall"], recall_on_table_grid(scene),
          StaticGain(p.recall_gain))  # fmt: skip
-    coarse = scene.memory_grid.shape
-    wire(arch, scene.outputs["memory"], relations.inputs["occupied"],
-         Projection((0, 1, None), coarse, "max"), recall_on_table_grid(scene))  # fmt: skip
+    # occupied places: the table as last seen, every object that was in view (attended or not)
+    wire(arch, pe["last_view"], relations.inputs["occupied"], StaticGain(p.occupied_gain))
 
     # found: the search CoS or the relation CoS is the match of the searched object
     for found in (pe["match"], relations.outputs["cos"]):

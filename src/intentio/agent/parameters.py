@@ -293,10 +293,13 @@ class RelationParameters:
     # banana (footprint radius 6.3 cm) beside a plate (7 cm) still leaves a gap of ~2 cm
     object_width: float = 0.10
     preferred_distance: float = 0.15
-    angular_sigma: float = 0.35  # MODEL.md 6.2 simulated check: one peak within ~10 deg
-    # log units: the cone's weight halves at 0.6x and 1.7x the distance; 0.3 was too narrow
-    # for a placement to move past an object lying at the preferred place (no peak formed)
-    radial_sigma: float = 0.45
+    # an object lying at the preferred place: the cone wide enough around its axis (0.5 rad)
+    # and narrow enough along it (log units, weight halved at 0.66x and 1.5x the distance)
+    # that the placement moves beside that object (~20 deg off the axis, 18 cm away) rather
+    # than past it (22 cm, beyond two object widths, with 0.35 rad / 0.45 in log units); 0.3 in
+    # log units left no peak at all (measured with the relation tests' scripted obstacle)
+    angular_sigma: float = 0.5
+    radial_sigma: float = 0.35
     # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
     # (radius ~5 cm) as strong as the cones' (equal transform peaks)
     spot_sigma: float = 0.05
@@ -325,10 +328,11 @@ class RelationParameters:
     boost_gain: float = 3.5
     # occupied places (input-driven field): an object's footprint (output ~1) reaches
     # -5 + 6 = +1, the reference's own footprint is cancelled by its recalled location (-6);
-    # the output, blurred so the placed object's centre keeps its radius away, inhibits
+    # the output, blurred so the placed object's centre keeps its radius away, inhibits (the
+    # footprints are whole objects as seen, so 2 cm of blur, not the 2.5 of compact peaks)
     occupancy_gain: float = 6.0
     occupancy_inhibition: float = 12.0
-    occupancy_sigma: float = 0.025
+    occupancy_sigma: float = 0.02
     # -- CoS node: on while the location field holds a peak --------------------------------
     # slow: the CoS rises ~125 ms after the first peak, when the competition between places
     # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
@@ -618,6 +622,13 @@ class PerceptionParameters:
     explore_lattice_gain: float = 7.0
     explore_viewed_inhibition: float = 10.0
     explore_gain: float = 5.5
+    # ... and the memory of the table in view fades (beyond the paper): a spot seen ~11 s ago
+    # (10 x e^(-t/6 s) < 1.6) is a candidate again, so an object moved into a part of the table
+    # seen before it moved is found by looking again
+    viewed_decay: float = 6000.0
+    # the last view's level for bare table: just above the trace's threshold (0.5), so a
+    # viewed place is followed whether it shows table (0.55) or an object (1.55)
+    last_view_bare: float = 0.55
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
     trace_build: float = 40.0
@@ -865,6 +876,9 @@ class AgentParameters:
     # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
     # were never looked at again and the search failed) ...
     recall_gain: float = 1.0
+    # the last view into the relation network's occupancy (port gain 6): an object (1.55)
+    # -5 + 7.4 > 0, bare table (0.55) -2.4, the reference's own place (less 6) -3.6
+    occupied_gain: float = 0.8
 
     def __post_init__(self) -> None:
         for name, value, unit in (

@@ -170,6 +170,7 @@ def build_perception(
         "attended_shape": ("attended_shape", (n_shape,)),
         "attended_height": ("attended_height", (n_height,)),
         "priority": ("priority", table),
+        "last_view": ("last_view", table),  # the relation network's occupied places
         "saccade_target": ("saccade.target", table),
         "fixation": ("saccade.cos", ()),
         "mismatch": ("mismatch", ()),
