@@ -109,3 +109,39 @@ def test_an_interrupted_sweep_keeps_every_finished_row(fig1, tmp_path):
     assert sorted(r["key"] for r in stored) == sorted(seen)
     rest = run_sweep(plan, scene, **args)
     assert rest.skipped >= 2 and len(rest.rows) == 4
+
+
+def test_a_terminated_sweep_stops_its_workers_and_keeps_its_files(fig1, tmp_path):
+    # SIGTERM to the sweep's process (a scheduler's kill, `kill PID`): it ends as after
+    # Ctrl-C, writes trials.json and summary.md, and leaves no worker running its run
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    plan, scene = fig1
+    here = Path(__file__).parent
+    script = (
+        "import sys; from pathlib import Path; from trial_functions import sleep_long; "
+        "from intentio.trials import SweepOptions, run_sweep; "
+        f"r = run_sweep(Path({str(plan)!r}), Path({str(scene)!r}), [0, 1], workers=2, "
+        f"options=SweepOptions(max_time_s=1.0), out=Path({str(tmp_path)!r}), "
+        "function=sleep_long); sys.exit(3 if r.interrupted else 0)"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(here), *sys.path])}
+    sweep = subprocess.Popen([sys.executable, "-c", script], env=env)
+    pid_files = [tmp_path / "runs" / f"scene-seed{s}" / "worker.pid" for s in (0, 1)]
+    deadline = time.monotonic() + 120
+    while not all(f.is_file() for f in pid_files) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert all(f.is_file() for f in pid_files), "the workers never started their runs"
+    workers = [int(f.read_text()) for f in pid_files]
+    sweep.send_signal(signal.SIGTERM)
+    assert sweep.wait(timeout=60) == 3  # interrupted, not killed
+    time.sleep(0.5)
+    for pid in workers:
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)  # gone (terminated and reaped by the sweep)
+    assert (tmp_path / "trials.json").is_file() and (tmp_path / "summary.md").is_file()

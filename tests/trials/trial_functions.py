@@ -43,3 +43,12 @@ def raise_or_die(task) -> dict:
         time.sleep(0.2)  # let the other runs in flight get going
         os._exit(3)
     return synthetic_row(task)
+
+
+def sleep_long(task) -> dict:
+    """Write the worker's pid into the run directory, then sleep far beyond any test."""
+    run_dir = Path(task.run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "worker.pid").write_text(str(os.getpid()), encoding="utf-8")
+    time.sleep(600)
+    return synthetic_row(task)

@@ -7,7 +7,9 @@ Both yield rows as runs finish (streamed, in completion order) and never stop fo
   at most ``workers`` runs in flight. A worker that dies (segfault, ``os._exit``, the OOM
   killer) breaks the whole pool and every run in flight with it; the pool is then started
   again and those runs are repeated one at a time, so that the one that kills its worker again
-  is marked ``crash`` and the others finish.
+  is marked ``crash`` and the others finish. When the sweep stops with runs in flight
+  (Ctrl-C, SIGTERM), the workers get ``STOP_GRACE_S`` to end them (Ctrl-C reaches them too and
+  their runs write what they have) and are then terminated, so none is left running.
 * :func:`run_dask` — ``dask.distributed``: one task per run submitted to the scheduler at
   ``address``, results taken with ``as_completed``. Dask reschedules a task whose worker died
   and gives up with ``KilledWorker`` after its ``allowed-failures``; that run is a ``crash``.
@@ -19,6 +21,7 @@ Both yield rows as runs finish (streamed, in completion order) and never stop fo
 from __future__ import annotations
 
 import multiprocessing
+import time
 import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
@@ -31,6 +34,7 @@ from .tasks import RunTask
 RunFunction = Callable[[RunTask], dict]
 CLUSTER_HELP = "pip install 'intentio[cluster]' (dask.distributed)"
 CONNECT_TIMEOUT = "20s"  # to reach the scheduler: a busy one answers in far less
+STOP_GRACE_S = 10.0  # an interrupted run writes its report and figures in a few seconds
 
 
 class ClusterError(RuntimeError):
@@ -51,6 +55,7 @@ def run_local(
     inflight: dict[Future, RunTask] = {}
     context = multiprocessing.get_context("spawn")
     pool: ProcessPoolExecutor | None = None
+    others = set(multiprocessing.active_children())  # child processes that are not workers
     try:
         while pending or suspects or inflight:
             if pool is None:
@@ -83,6 +88,19 @@ def run_local(
     finally:
         if pool is not None:
             pool.shutdown(wait=False, cancel_futures=True)
+            if inflight:  # stopped early: the runs still going are abandoned, not awaited
+                _stop([p for p in multiprocessing.active_children() if p not in others])
+
+
+def _stop(processes: list, grace: float = STOP_GRACE_S) -> None:
+    """Let ``processes`` end within ``grace`` seconds in all, then terminate the rest."""
+    end = time.monotonic() + grace
+    for process in processes:
+        process.join(max(0.0, end - time.monotonic()))
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+            process.join(5.0)
 
 
 def run_dask(

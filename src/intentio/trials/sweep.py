@@ -3,14 +3,18 @@
 :func:`run_sweep` plans the tasks, skips those that are finished in ``out`` (see
 :mod:`.store`), performs the rest with :func:`~.executors.run_local` or
 :func:`~.executors.run_dask`, records every row as it arrives (``trials.json``/``trials.csv``
-rewritten each time) and writes ``summary.md`` at the end, also when interrupted.
+rewritten each time) and writes ``summary.md`` at the end, also when interrupted (Ctrl-C, or
+SIGTERM, which is taken as Ctrl-C while the sweep runs).
 """
 
 from __future__ import annotations
 
 import shutil
+import signal
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -66,6 +70,24 @@ def pending_tasks(
     return store, todo, len(tasks) - len(todo)
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+@contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """SIGTERM raises KeyboardInterrupt in the main thread meanwhile (a killed sweep keeps its
+    rows and stops its workers as after Ctrl-C); elsewhere signals cannot be handled."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def run_sweep(
     plan: Path, scene: Path, seeds: list[int], layouts: int = 0,
     options: SweepOptions | None = None, out: Path = Path("trials"), workers: int = 1,
@@ -87,18 +109,19 @@ def run_sweep(
     if progress is not None:
         progress(None, done, total, failed)
     rows = run_dask(todo, dask, function) if dask else run_local(todo, workers, function)
-    try:
-        for row in rows:
-            if row.get("ended") == "interrupted":
-                continue  # not a result; the next invocation runs it again
-            store.add(row)
-            done, ran, failed = done + 1, ran + 1, failed + (not row["success"])
-            if progress is not None:
-                progress(row, done, total, failed)
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
-        rows.close()
+    with _sigterm_as_interrupt():
+        try:
+            for row in rows:
+                if row.get("ended") == "interrupted":
+                    continue  # not a result; the next invocation runs it again
+                store.add(row)
+                done, ran, failed = done + 1, ran + 1, failed + (not row["success"])
+                if progress is not None:
+                    progress(row, done, total, failed)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            rows.close()
     wall = time.perf_counter() - start
     result = SweepResult(store.ordered(), ran, skipped, wall, interrupted)
     where = f"Dask at {dask}" if dask else f"{workers} local worker{'s' * (workers > 1)}"
