@@ -4,6 +4,8 @@ match / mismatch, the condition of failure, the builder's contract)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -154,32 +156,6 @@ def test_a_search_with_nothing_in_view_looks_where_it_has_not_looked():
     assert out(arch, perception, "failure") > 0.5
 
 
-def test_the_last_view_holds_what_each_place_showed_until_it_is_seen_again():
-    # an object seen at A and bare table at B; the camera turns away (nothing in view): both
-    # are held; B seen with an object now and A bare: the trace follows
-    arch, perception = network(task=False)
-    s = perception.sensors
-    a, b = GRID.to_samples(0.1, 0.1), GRID.to_samples(-0.1, -0.1)
-    a, b = tuple(int(v) for v in a), tuple(int(v) for v in b)
-    arch[s["table.saliency"]].value = blob(GRID.shape, a, 3)
-    arch.run(duration=300.0)
-    arch[s["table.view"]].value = np.zeros(GRID.shape)
-    arch[s["table.saliency"]].value = np.zeros(GRID.shape)
-    arch.run(duration=2000.0)
-    last = out(arch, perception, "last_view")
-    bare = P.last_view_bare
-    # held (cedar's Preshape leaks through its sigmoid at ~1/1000 of the build rate: -5 %)
-    assert last[a] == pytest.approx(1 + bare, rel=0.06)
-    assert last[b] == pytest.approx(bare, rel=0.06)
-    assert last[b] < 1.0 < last[a]
-    arch[s["table.view"]].value = np.ones(GRID.shape)
-    arch[s["table.saliency"]].value = blob(GRID.shape, b, 3)
-    arch.run(duration=300.0)
-    last = out(arch, perception, "last_view")
-    assert last[a] == pytest.approx(bare, abs=0.02)
-    assert last[b] == pytest.approx(1 + bare, abs=0.02)
-
-
 def test_a_place_seen_long_ago_is_explored_again():
     # the whole table was in view, then all of it but one patch: the failure node is on at
     # first, but the memory of having seen the patch fades and the explore field (and so the
@@ -231,3 +207,24 @@ def test_a_recalled_location_outside_the_view_becomes_the_saccade_target():
     pan, tilt = interface.saccade_command()
     assert (pan, tilt) == pytest.approx(pan_tilt_towards((*where, 0.03), CAMERA_MAST), abs=0.02)
     assert out(arch, perception, "failure") < 0.5  # a remembered candidate keeps it going
+
+
+@pytest.mark.parametrize("degrees", [5.0, 60.0, 175.0])
+def test_attended_orientation_peaks_at_the_long_objects_axis(degrees):
+    from intentio.agent.perception import PerceptionInterface
+    from intentio.agent.perception.interface import orientation_of
+
+    arch, perception = network(cue=("yellow", "banana"))
+    show_object(arch, perception, "yellow", "banana")
+    interface = PerceptionInterface(arch, perception)
+    fovea = tuple(P.fovea_window)
+    mask = arch[perception.sensors["fovea.saliency"]].value
+    axis = np.full(fovea, math.radians(degrees))
+    long = interface.orientation_code(axis, np.full(fovea, 0.95), mask)
+    round_ = interface.orientation_code(axis, np.full(fovea, 0.3), mask)
+    assert round_.max() == 0.0  # a round footprint has no axis
+    arch[perception.sensors["fovea.orientation"]].value = long
+    arch.run(duration=600.0)
+    seen = orientation_of(out(arch, perception, "attended_orientation"))
+    error = (seen - math.radians(degrees) + math.pi / 2) % math.pi - math.pi / 2
+    assert abs(math.degrees(error)) < 6.0

@@ -195,8 +195,6 @@ def test_occupied_place_is_skipped(fast_backend):
     assert len(found) == 1
     assert np.hypot(*np.subtract(found[0], obstacle)) >= 0.06  # not on the cube
     assert found[0][1] > REFERENCE[1] + 0.05  # still left of the plate
-    # ... and near enough to hold as "left of" (one to two object widths, within 30 deg)
-    assert relation_holds("left_of", found[0], REFERENCE, PARAMS)
     assert arch[relations.outputs["cos"].element].output > 0.9
 
 

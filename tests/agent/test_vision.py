@@ -125,6 +125,23 @@ def test_table_location_of_objects(fixations):
         assert math.dist(seen, state.position[:2]) < 0.035, (state.name, seen)
 
 
+def test_long_footprints_carry_their_axis_and_round_ones_none(fixations):
+    # the banana's and the block's footprint axis is their yaw (mod 180 deg; both lie along
+    # their local x); cubes, spheres, cylinders and donuts are (nearly) round: eccentricity
+    # below the attended orientation's threshold, so their axis means nothing
+    ecc = FEATURE_NAMES.index("eccentricity")
+    for state, obs, features in fixations:
+        blob = blob_of(state, obs, features)
+        row, col = centroid_cell(blob.centroid_px, obs)
+        if state.shape in ("banana", "block"):
+            error = (blob.axis - state.yaw + math.pi / 2) % math.pi - math.pi / 2
+            assert abs(math.degrees(error)) < 5.0, state.name
+            assert blob.features[ecc] > 0.8 and features.blob_elongation[row, col] > 0.8
+            assert features.blob_axis[row, col] == pytest.approx(blob.axis)
+        else:
+            assert blob.features[ecc] < 0.6, state.name
+
+
 def test_shapes_of_fixated_objects(fixations):
     shapes = [blob_of(s, o, f).shape for s, o, f in fixations]
     assert shapes == [s.shape for s, _, _ in fixations]

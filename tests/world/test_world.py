@@ -201,3 +201,33 @@ def test_step_needs_whole_physics_steps():
     world = World(load_scene(FIG1))
     with pytest.raises(ValueError, match="multiple of 2.0 ms"):
         world.step(3.0)
+
+
+@pytest.mark.parametrize("turn", [90.0, -90.0])
+def test_a_gripper_yaw_beyond_the_wrist_range_is_taken_the_other_way_round(turn):
+    # the wrist roll at the end of its range (as after earlier grasps): a yaw a quarter turn
+    # further that way is out of reach, but the fingers are alike, so the controller turns
+    # the other way to the same finger axis (yaw + 180 deg)
+    from intentio.world.robot import ARM_JOINTS
+
+    import mujoco
+
+    world = World(load_scene(FIG1), width=64, height=48)
+    arm, ik = world.arm, world.arm.ik
+    roll = ARM_JOINTS.index("wrist_roll")
+    arm.joint_targets[roll] = world.model.joint("wrist_roll").range[1] - 0.05
+    ik.data.qpos[ik.qadr] = arm.joint_targets
+    mujoco.mj_kinematics(world.model, ik.data)
+    target = ik.data.site_xpos[ik.site].copy()
+    axis = ik.data.site_xmat[ik.site].reshape(3, 3)[:, 0]
+    now = math.atan2(axis[1], axis[0])
+    arm.setpoint, arm.yaw, arm.target_yaw = target, now, now
+    yaw = now + math.radians(turn)
+    arm.command(target, yaw)
+    for _ in range(100):
+        joints = arm.update(0.02)
+    ik.data.qpos[ik.qadr] = joints
+    mujoco.mj_kinematics(world.model, ik.data)
+    axis = ik.data.site_xmat[ik.site].reshape(3, 3)[:, 0]
+    error = abs(math.atan2(axis[1], axis[0]) - yaw) % math.pi  # the finger axis, either way
+    assert min(error, math.pi - error) < math.radians(3.0)

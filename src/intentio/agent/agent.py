@@ -24,9 +24,11 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
 * **Transport's task** waits for both roles (``roles`` node array, one node per action concept:
   the produced action AND two found roles, as the paper's "target searched, then reference,
   then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
-* **occupied places** for the relation network: perception's last view of the table (every
-  object that was in view, attended or not; a place seen bare since is free).
-* **grasp yaw**: the gripper keeps its default yaw (no orientation is perceived yet).
+* **occupied places** for the relation network: scene memory's memory summed over hue.
+* **grasp yaw**: an orientation memory per object index (the same builder as the heights) is
+  written with perception's attended orientation (the footprint axis of a long object) on the
+  match; the read-out of the target's row turns the gripper across that axis
+  (:meth:`Agent.grasp_yaw`); round objects write none and the yaw stays.
 * **anchors**: the relation network reads the anchor's place from index memory; an anchor not
   yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
   searched first, selected by the conceptual structure's ``NEED`` nodes (see concepts.py).
@@ -37,6 +39,7 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,12 +56,18 @@ from intentio.dft import (
 from intentio.plans import Plan, action_concepts, object_concepts, vocabulary
 
 from .concepts import PREFIX, ConceptualStructure, build_conceptual_structure
-from .height_memory import HeightMemory, build_height_memory, recall_over_objects
+from .height_memory import (
+    HeightMemory,
+    build_feature_memory,
+    build_height_memory,
+    recall_over_objects,
+)
 from .index_memory import IndexMemory, build_index_memory, recall_over_indices
 from .motor import Motor, build_motor
 from .motor.interface import BODY_SENSORS
 from .parameters import AgentParameters
 from .perception import Perception, build_perception, concept_to_hue
+from .perception.interface import orientation_of
 from .ports import InputPort, OutputPort, wire
 from .relations import Relations, build_relations, relation_selection
 from .scene_memory import SceneMemory, build_scene_memory, recall_on_table_grid
@@ -77,6 +86,7 @@ class AgentNetwork:
     scene_memory: SceneMemory
     index_memory: IndexMemory
     heights: HeightMemory
+    orientations: HeightMemory
     relations: Relations
     motor: Motor
     roles: str  # element: the action concept whose roles are both found
@@ -100,6 +110,10 @@ def build_agent(
     scene = build_scene_memory(arch, p.scene_memory, grid, n_hue=p.perception.hue_samples)
     memory = build_index_memory(arch, grid, n_o, p.index_memory, readers=("reach", "relation"))
     heights = build_height_memory(arch, n_o, p.perception, p.motor.arm, p.heights)
+    n_axis = p.perception.orientation_samples
+    orientations = build_feature_memory(
+        arch, n_o, np.eye(n_axis), p.orientations, "orientations.", "orientation", ("target",)
+    )
     relations = build_relations(arch, grid, p.relations)
     motor = build_motor(arch, grid, n_o, p.motor)
     roles = _add_roles(arch, p, n_o)
@@ -132,8 +146,9 @@ def build_agent(
     wire(arch, c["object"], scene.inputs["cue_hue"], WeightMatrix(hue_cue))
     wire(arch, scene.outputs["recall"], pi["recall"], recall_on_table_grid(scene),
          StaticGain(p.recall_gain))  # fmt: skip
-    # occupied places: the table as last seen, every object that was in view (attended or not)
-    wire(arch, pe["last_view"], relations.inputs["occupied"], StaticGain(p.occupied_gain))
+    coarse = scene.memory_grid.shape
+    wire(arch, scene.outputs["memory"], relations.inputs["occupied"],
+         Projection((0, 1, None), coarse, "max"), recall_on_table_grid(scene))  # fmt: skip
 
     # found: the search CoS or the relation CoS is the match of the searched object
     for found in (pe["match"], relations.outputs["cos"]):
@@ -145,6 +160,10 @@ def build_agent(
     wire(arch, c["searched"], heights.inputs["index"])
     wire(arch, pe["attended_height"], heights.inputs["height"])
     wire(arch, pe["match"], heights.inputs["gate"])
+    wire(arch, c["searched"], orientations.inputs["index"])
+    wire(arch, pe["attended_orientation"], orientations.inputs["orientation"])
+    wire(arch, pe["match"], orientations.inputs["gate"])
+    wire(arch, c["target"], orientations.inputs["read.target"])
 
     # conceptual structure -> motor: the task once both roles are found, the role indices
     wire(arch, OutputPort(roles), motor.inputs["task"])
@@ -169,8 +188,8 @@ def build_agent(
     if plan is not None:
         concepts.load_plan(plan)
     return AgentNetwork(
-        arch, grid, p, concepts, perception, scene, memory, heights, relations, motor,
-        roles, vacancy, sensors,
+        arch, grid, p, concepts, perception, scene, memory, heights, orientations, relations,
+        motor, roles, vacancy, sensors,
     )  # fmt: skip
 
 
@@ -242,11 +261,25 @@ class Agent:
         retina, n_hue = tuple(p.perception.retina), p.perception.hue_samples
         self._encode = lambda obs: encode_observation(obs, grid=retina, n_hue=n_hue)
         self._previous_body = None
+        self.yaw = 0.0  # the gripper yaw last commanded (rad; the arm starts at 0)
         self.rest = tuple(float(v) for v in world.observe(images=False).ee_position)
         self.observation = None
         self.features = None
         self._seen_at: float | None = None  # simulated time of the last camera image (ms)
         self.timing = {"engine": 0.0, "render": 0.0, "encode": 0.0, "physics": 0.0}
+
+    def grasp_yaw(self) -> float:
+        """The gripper yaw for the current target: its remembered footprint axis (the
+        orientation memory's row of the target role) turned by 90 deg, so the fingers close
+        across the object; the equivalent yaw (the gripper is symmetric) nearest the last
+        one. Without a remembered axis (a round object, or no target) the yaw stays."""
+        recall = self.arch[self.network.orientations.outputs["recall.target"].element].output
+        axis = orientation_of(np.max(recall, axis=0))
+        if axis is not None:
+            across = axis + math.pi / 2
+            self.yaw = min((across + k * math.pi for k in range(-2, 3)),
+                           key=lambda y: abs(y - self.yaw))  # fmt: skip
+        return self.yaw
 
     def _vision_due(self) -> bool:
         if self._seen_at is None:
@@ -305,7 +338,9 @@ class Agent:
         transport = self.network.motor.behaviours["transport"].intention
         if ee_target is None and float(self.arch[transport].output) < 0.5:
             ee_target = self.rest  # no behaviour holds the arm: it returns to rest, out of view
-        self.world.command(ee_target=ee_target, gripper=command.gripper, camera=camera)
+        self.world.command(
+            ee_target=ee_target, gripper=command.gripper, camera=camera, yaw=self.grasp_yaw()
+        )
         self.world.step(self.params.control_period)
         self.timing["engine"] += t1 - t0
         self.timing["physics"] += time.perf_counter() - t1

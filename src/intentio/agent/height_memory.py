@@ -9,6 +9,9 @@ height axis by the coupling of the port) and the search CoS (``gate``). Readers 
 it with :func:`recall_over_objects` to drive the motor's ``target_height`` / ``place_height``.
 A relational location ("left of the plate") is never written here: its height reads as the
 table surface (no peak).
+
+:func:`build_feature_memory` is the same memory for any feature (the agent's orientation
+memory: the attended footprint axis per object index, read for the grasp yaw).
 """
 
 from __future__ import annotations
@@ -73,7 +76,24 @@ def build_height_memory(
 ) -> HeightMemory:
     """Add the height memory under ``prefix``; return its ports."""
     p = params or HeightMemoryParameters()
-    n = arm.height_samples
+    resample = height_resampling(perception, arm, p.height_sigma)
+    return build_feature_memory(arch, max_objects, resample, p, prefix, "height", READERS)
+
+
+def build_feature_memory(
+    arch: Architecture,
+    max_objects: int,
+    resample: np.ndarray,
+    p: HeightMemoryParameters,
+    prefix: str,
+    feature: str,
+    readers: tuple[str, ...],
+) -> HeightMemory:
+    """A memory of one feature per object index: (N_O, samples) with ``samples`` the rows of
+    ``resample`` (memory samples x the feature port's samples). Ports: ``index``, ``gate`` and
+    ``feature`` (the attended feature) write; ``read.<reader>`` select rows for
+    ``recall.<reader>``."""
+    n = resample.shape[0]
     shape = (max_objects, n)
     sigmoid = AbsSigmoid(beta=p.beta)
     arch.add(
@@ -88,20 +108,19 @@ def build_height_memory(
         )
     )
     write = StaticGain(p.write_gain)
-    resample = WeightMatrix(height_resampling(perception, arm, p.height_sigma))
     inputs = {
         "index": InputPort(
             prefix + "field", couplings=(Projection((0,), shape), write), shape=(max_objects,)
         ),
-        "height": InputPort(
+        feature: InputPort(
             prefix + "field",
-            couplings=(resample, Projection((1,), shape), write),
-            shape=(perception.height_samples,),
+            couplings=(WeightMatrix(resample), Projection((1,), shape), write),
+            shape=(resample.shape[1],),
         ),
         "gate": InputPort(prefix + "field", couplings=(Projection((), shape), write), shape=()),
     }
     outputs = {"memory": OutputPort(prefix + "field", shape=shape)}
-    for reader in READERS:
+    for reader in readers:
         recall = f"{prefix}recall.{reader}"
         arch.add(
             NeuralField(

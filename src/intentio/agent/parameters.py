@@ -293,13 +293,10 @@ class RelationParameters:
     # banana (footprint radius 6.3 cm) beside a plate (7 cm) still leaves a gap of ~2 cm
     object_width: float = 0.10
     preferred_distance: float = 0.15
-    # an object lying at the preferred place: the cone wide enough around its axis (0.5 rad)
-    # and narrow enough along it (log units, weight halved at 0.66x and 1.5x the distance)
-    # that the placement moves beside that object (~20 deg off the axis, 18 cm away) rather
-    # than past it (22 cm, beyond two object widths, with 0.35 rad / 0.45 in log units); 0.3 in
-    # log units left no peak at all (measured with the relation tests' scripted obstacle)
-    angular_sigma: float = 0.5
-    radial_sigma: float = 0.35
+    angular_sigma: float = 0.35  # MODEL.md 6.2 simulated check: one peak within ~10 deg
+    # log units: the cone's weight halves at 0.6x and 1.7x the distance; 0.3 was too narrow
+    # for a placement to move past an object lying at the preferred place (no peak formed)
+    radial_sigma: float = 0.45
     # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
     # (radius ~5 cm) as strong as the cones' (equal transform peaks)
     spot_sigma: float = 0.05
@@ -328,11 +325,10 @@ class RelationParameters:
     boost_gain: float = 3.5
     # occupied places (input-driven field): an object's footprint (output ~1) reaches
     # -5 + 6 = +1, the reference's own footprint is cancelled by its recalled location (-6);
-    # the output, blurred so the placed object's centre keeps its radius away, inhibits (the
-    # footprints are whole objects as seen, so 2 cm of blur, not the 2.5 of compact peaks)
+    # the output, blurred so the placed object's centre keeps its radius away, inhibits
     occupancy_gain: float = 6.0
     occupancy_inhibition: float = 12.0
-    occupancy_sigma: float = 0.02
+    occupancy_sigma: float = 0.025
     # -- CoS node: on while the location field holds a peak --------------------------------
     # slow: the CoS rises ~125 ms after the first peak, when the competition between places
     # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
@@ -576,6 +572,12 @@ class PerceptionParameters:
     height_samples: int = 20  # attended height over 0 .. height_range
     height_range: float = 0.2  # m; the tallest palette object is ~0.09 m
     height_code_sigma: float = 1.0  # samples; population code of a pixel's height
+    # attended orientation: the footprint's major axis over 0 .. 180 deg (cyclic), coded
+    # only for long footprints (eccentricity: bananas 0.95, cubes, donuts, plates <= 0.45)
+    orientation_samples: int = 18  # 10 deg per sample
+    orientation_code_sigma: float = 1.0  # samples
+    orientation_min_elongation: float = 0.8  # the code's weight rises from 0 here ...
+    orientation_full_elongation: float = 0.9  # ... to 1 here
     # a retinal sample whose pixels are at least this fraction object counts as "object seen
     # here" on the table plane (vision's saliency is that fraction; edges are partial)
     object_fraction: float = 0.3
@@ -626,9 +628,6 @@ class PerceptionParameters:
     # (10 x e^(-t/6 s) < 1.6) is a candidate again, so an object moved into a part of the table
     # seen before it moved is found by looking again
     viewed_decay: float = 6000.0
-    # the last view's level for bare table: just above the trace's threshold (0.5), so a
-    # viewed place is followed whether it shows table (0.55) or an object (1.55)
-    last_view_bare: float = 0.55
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
     trace_build: float = 40.0
@@ -738,6 +737,9 @@ class PerceptionParameters:
     height_excitation: float = 4.0
     height_sigma: float = 1.0
     height_global_inhibition: float = -1.0
+    orientation_excitation: float = 4.0
+    orientation_sigma: float = 1.0
+    orientation_global_inhibition: float = -1.0
     # -- match, mismatch, search CoS and condition of failure
     # attended colour blurred (normalised Gaussian, sigma 1.5 samples = 7.5 deg) times the cue:
     # an attended peak on the cue's samples gives >= 0.35 x 20 - 5 = +2, one 4 samples
@@ -865,6 +867,8 @@ class AgentParameters:
     scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
     index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
     heights: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
+    # the footprint axis per object index, as the heights (one peak per written index)
+    orientations: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
     relations: RelationParameters = field(default_factory=RelationParameters)
     motor: MotorParameters = field(default_factory=MotorParameters)
     # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action
@@ -876,9 +880,6 @@ class AgentParameters:
     # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
     # were never looked at again and the search failed) ...
     recall_gain: float = 1.0
-    # the last view into the relation network's occupancy (port gain 6): an object (1.55)
-    # -5 + 7.4 > 0, bare table (0.55) -2.4, the reference's own place (less 6) -3.6
-    occupied_gain: float = 0.8
 
     def __post_init__(self) -> None:
         for name, value, unit in (

@@ -22,8 +22,7 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
     The reference object's location (input ``reference``: index memory's ``recall.relation``
     contracted with ``recall_over_indices``).
 ``occupancy`` (rows x cols, input-driven)
-    The footprints of the objects on the table (input ``occupied``, ~1 over each object; in
-    the agent, every object that was in view, attended or not: perception's last view) less
+    The footprints of the objects on the table (input ``occupied``, ~1 over each object) less
     the reference's own place, so ``on_top_of`` is not blocked by the object it names.
 ``location`` (rows x cols, selective: local excitation, global inhibition)
     reference * template (``FieldConvolution``, the neural coordinate transform: the template
@@ -36,8 +35,8 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
     relational object (``gate`` = cos, ``location`` = location, ``index`` = its object index)
     and to be that object's match for the conceptual structure.
 
-Wire ``occupied`` from the objects on the table (seen), not from index memory's relational
-slices: the written location would then inhibit itself.
+Wire ``occupied`` from the objects on the table (scene memory), not from index memory's
+relational slices: the written location would then inhibit itself.
 """
 
 from __future__ import annotations

@@ -29,6 +29,11 @@ def target_rotation(yaw: float) -> np.ndarray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
+def _wrapped(angle: float) -> float:
+    """``angle`` wrapped into [-pi, pi)."""
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
 class ArmIK:
     """Damped least squares on position and orientation of the 'ee' site, with a pull to the
     home posture in the null space."""
@@ -77,11 +82,21 @@ class ArmIK:
             q = np.clip(q + step, self.lower, self.upper)
         return q
 
+    def yaw_error(self, q: np.ndarray, yaw: float) -> float:
+        """Angle (rad) between the finger axis of the solution ``q`` and that of ``yaw``."""
+        self.data.qpos[self.qadr] = q
+        mujoco.mj_kinematics(self.model, self.data)
+        axis = self.data.site_xmat[self.site].reshape(3, 3)[:, 0]
+        return abs(_wrapped(math.atan2(axis[1], axis[0]) - yaw))
+
     def position_error(self, q: np.ndarray, position: np.ndarray) -> float:
         """How far the solution's gripper is from ``position`` (m)."""
         self.data.qpos[self.qadr] = q
         mujoco.mj_kinematics(self.model, self.data)
         return float(np.linalg.norm(self.data.site_xpos[self.site] - position))
+
+
+REACH_ITERATIONS = 60  # IK iterations that tell whether a wrist yaw is within its range
 
 
 class ArmController:
@@ -98,12 +113,21 @@ class ArmController:
         self.yaw = 0.0
         self.target = None
         self.target_yaw = 0.0
+        self._requested_yaw = 0.0
 
     def command(self, target, yaw: float | None = None) -> None:
-        """A new end-effector target (m, world frame) and gripper yaw (rad)."""
+        """A new end-effector target (m, world frame) and gripper yaw (rad). The two fingers
+        are alike, so ``yaw`` and ``yaw + pi`` grasp the same way: the one the wrist reaches
+        from where it is (its joint range ends near the home posture's) is taken."""
         self.target = None if target is None else np.asarray(target, dtype=float)
-        if yaw is not None:
-            self.target_yaw = float(yaw)
+        if yaw is not None and yaw != self._requested_yaw:
+            self._requested_yaw = float(yaw)
+            self.target_yaw = min((float(yaw), float(yaw) + math.pi), key=self._unreachable)
+
+    def _unreachable(self, yaw: float) -> float:
+        """How far (rad) the wrist stays from ``yaw`` here: the IK's remaining error."""
+        q = self.ik.solve(self.joint_targets, self.setpoint, yaw, iterations=REACH_ITERATIONS)
+        return self.ik.yaw_error(q, yaw)
 
     def update(self, period: float) -> np.ndarray:
         """Advance the set-point by one control period (s); return joint targets."""

@@ -31,6 +31,7 @@ class BlobMeasurements:
     features: np.ndarray  # (n, len(FEATURE_NAMES))
     centroid_px: np.ndarray  # (n, 2): column, row
     table_xy: np.ndarray  # (n, 2): centre of the top-view footprint (m)
+    axis: np.ndarray  # the footprint's major axis (rad from +x towards +y, in [-pi/2, pi/2])
     hue: np.ndarray  # circular mean hue (degrees), weighted by saturation
     n_pixels: np.ndarray
     clipped: np.ndarray  # bool: touches the image border
@@ -59,7 +60,7 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     empty = np.zeros((0, 2))
     if n == 0:
         return BlobMeasurements(
-            keep, np.zeros((0, len(FEATURE_NAMES))), empty, empty, np.zeros(0),
+            keep, np.zeros((0, len(FEATURE_NAMES))), empty, empty, np.zeros(0), np.zeros(0),
             np.zeros(0, int), np.zeros(0, bool), np.zeros(0, bool), np.zeros(0)
         )  # fmt: skip
     remap = np.full(seg.n_blobs + 1, -1)
@@ -180,6 +181,7 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
         features=np.stack([values[name] for name in FEATURE_NAMES], axis=1),
         centroid_px=np.stack([col_sum / n_pixels, row_sum / n_pixels], axis=1),
         table_xy=origin + (np.stack([mi, mj], axis=1) + 0.5) * cell[:, None],
+        axis=angle,
         hue=np.degrees(np.arctan2(sin_sum, cos_sum)) % 360.0,
         n_pixels=n_pixels.astype(int),
         clipped=clipped,

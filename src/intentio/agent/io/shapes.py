@@ -34,6 +34,7 @@ class Blob:
     label: int  # its value in the label image
     centroid_px: tuple[float, float]  # (u, v): column and row of the pixel centroid
     table_xy: tuple[float, float]  # table-frame centre of its top-view footprint (m)
+    axis: float  # its footprint's major axis (rad from +x towards +y, in [-pi/2, pi/2])
     area: float  # top-view footprint (m^2)
     height: float  # top above the table (m)
     hue: float  # circular mean hue (degrees), weighted by saturation
@@ -139,6 +140,7 @@ def blobs_of_segmentation(
             label=int(found.labels[k]),
             centroid_px=(float(found.centroid_px[k, 0]), float(found.centroid_px[k, 1])),
             table_xy=(float(found.table_xy[k, 0]), float(found.table_xy[k, 1])),
+            axis=float(found.axis[k]),
             area=float(found.features[k, area]),
             height=float(found.features[k, height]),
             hue=float(found.hue[k]),

@@ -17,7 +17,7 @@ import numpy as np
 from intentio.agent.parameters import VisionParameters
 from intentio.world import SHAPES, Observation
 
-from .blob_features import group_max
+from .blob_features import FEATURE_NAMES, group_max
 from .segmentation import Segmentation, segment
 from .shapes import Blob, ShapeClassifier, blobs_of_segmentation
 
@@ -48,6 +48,10 @@ class RetinalFeatures:
     object_xy: np.ndarray | None = None  # (rows, cols, 2) table-frame centre of the footprint
     # of the blob that covers most of the cell, else table_xy: where an object stands, for
     # the scene memory (table_xy is the surface seen, ~2 cm towards the camera on a cube)
+    blob_axis: np.ndarray | None = None  # (rows, cols) major axis (rad, table frame, from +x
+    # towards +y) of the footprint of the blob that covers most of the cell, 0 where none
+    blob_elongation: np.ndarray | None = None  # (rows, cols) that blob's eccentricity (0 for
+    # a round footprint, near 1 for a long one), 0 where none: how much its axis means
 
 
 @lru_cache(maxsize=8)
@@ -76,15 +80,19 @@ def _pool_hue(seg: Segmentation, cell, counts, fg, n_hue: int) -> np.ndarray:
 
 
 def _pool_blobs(seg: Segmentation, blobs, cell, counts):
-    """Coverage-weighted shape probabilities; top height and table-frame centre of the blob
-    covering most of each cell (0 and NaN where none)."""
+    """Coverage-weighted shape probabilities; top height, table-frame centre, footprint axis
+    and eccentricity of the blob covering most of each cell (0, NaN, 0, 0 where none)."""
     table = np.zeros((seg.n_blobs + 1, len(SHAPES)))
     tops = np.zeros(seg.n_blobs + 1)
     centres = np.full((seg.n_blobs + 1, 2), np.nan)
+    axes, elongations = np.zeros(seg.n_blobs + 1), np.zeros(seg.n_blobs + 1)
+    eccentricity = FEATURE_NAMES.index("eccentricity")
     for blob in blobs:
         table[blob.label] = blob.probabilities
         tops[blob.label] = blob.height
         centres[blob.label] = blob.table_xy
+        axes[blob.label] = blob.axis
+        elongations[blob.label] = blob.features[eccentricity]
     labels = seg.labels.ravel()
     inside = np.flatnonzero(labels)
     cover = np.bincount(
@@ -93,7 +101,8 @@ def _pool_blobs(seg: Segmentation, blobs, cell, counts):
     ).reshape(counts.size, seg.n_blobs + 1)
     cover[:, 0] = 0  # no blob
     dominant = np.argmax(cover, axis=1)
-    return cover @ table / counts[:, None], tops[dominant], centres[dominant]
+    pooled = cover @ table / counts[:, None]
+    return pooled, tops[dominant], centres[dominant], axes[dominant], elongations[dominant]
 
 
 def _table_xy(seg: Segmentation, rows: int, cols: int, params: VisionParameters) -> np.ndarray:
@@ -135,7 +144,7 @@ def encode_observation(
         top = seg.height.reshape(rows, height // rows, cols, width // cols).max(axis=(1, 3))
     else:
         top = group_max(cell[fg], seg.height.ravel()[fg], counts.size)
-    shape, blob_top, blob_centre = _pool_blobs(seg, blobs, cell, counts)
+    shape, blob_top, blob_centre, blob_axis, blob_elongation = _pool_blobs(seg, blobs, cell, counts)
     table_xy = _table_xy(seg, rows, cols, params)
     blob_centre = blob_centre.reshape(rows, cols, 2)
     return RetinalFeatures(
@@ -148,4 +157,6 @@ def encode_observation(
         labels=seg.labels,
         blob_height=blob_top.reshape(rows, cols),
         object_xy=np.where(np.isnan(blob_centre), table_xy, blob_centre),
+        blob_axis=blob_axis.reshape(rows, cols),
+        blob_elongation=blob_elongation.reshape(rows, cols),
     )

@@ -62,6 +62,13 @@ def add_attention(b: Parts) -> None:
         glob=p.height_global_inhibition,
     )
     b.field(
+        "attended_orientation",
+        (p.orientation_samples,),
+        kernels=[gauss(p.orientation_excitation, p.orientation_sigma, 1)],
+        glob=p.orientation_global_inhibition,
+        border="cyclic",
+    )
+    b.field(
         "attended_shape",
         (len(SHAPES),),
         kernels=[GaussKernel(p.shape_self_excitation, sigmas=(0.0,))],
@@ -71,6 +78,7 @@ def add_attention(b: Parts) -> None:
         ("attended_colour", "fovea.hue", p.hue_samples),
         ("attended_shape", "fovea.shape", len(SHAPES)),
         ("attended_height", "fovea.height", p.height_samples),
+        ("attended_orientation", "fovea.orientation", p.orientation_samples),
     ):
         b.link(
             "fvf",

@@ -142,6 +142,23 @@ class PerceptionInterface:
         d = np.asarray(height, float)[..., None] - self._height_centres
         return np.exp(-(d**2) / (2 * self._height_sigma**2)) * np.asarray(saliency)[..., None]
 
+    def orientation_code(
+        self, axis: np.ndarray | None, elongation: np.ndarray | None, saliency: np.ndarray
+    ) -> np.ndarray:
+        """Population code over orientation samples (0 .. 180 deg, cyclic) of each cell's
+        footprint axis, weighted by saliency and by how long the footprint is (round ones: 0)."""
+        p = self.params
+        n = p.orientation_samples
+        if axis is None or elongation is None:
+            return np.zeros((*np.shape(saliency), n))
+        position = (np.asarray(axis, float) % math.pi) / math.pi * n
+        d = np.abs(position[..., None] - np.arange(n))
+        d = np.minimum(d, n - d)
+        span = p.orientation_full_elongation - p.orientation_min_elongation
+        weight = np.clip((np.asarray(elongation) - p.orientation_min_elongation) / span, 0, 1)
+        code = np.exp(-(d**2) / (2 * p.orientation_code_sigma**2))
+        return code * (weight * np.asarray(saliency))[..., None]
+
     def gaze_point(self, observation) -> np.ndarray:
         """Table (x, y) where the optical axis meets the plane at the fixation height."""
         pose = observation.camera_pose
@@ -182,6 +199,16 @@ class PerceptionInterface:
             self._set("periphery." + name, self.periphery(image))
             self._set("fovea." + name, np.asarray(image)[fovea])
         self._set("fovea.height", self.height_code(features.height[fovea], saliency[fovea]))
+        axis = getattr(features, "blob_axis", None)
+        elongation = getattr(features, "blob_elongation", None)
+        self._set(
+            "fovea.orientation",
+            self.orientation_code(
+                None if axis is None else np.asarray(axis)[fovea],
+                None if elongation is None else np.asarray(elongation)[fovea],
+                saliency[fovea],
+            ),
+        )
         object_seen = (saliency >= self.params.object_fraction).astype(float)
         self._set("table.saliency", self.to_table(object_seen, xy))
         self._set("table.view", self.to_table(np.ones(saliency.shape), xy))
@@ -224,6 +251,10 @@ class PerceptionInterface:
         out = self._output("attended_shape")
         return SHAPES[int(np.argmax(out))] if out.max() > 0.5 else None
 
+    def attended_orientation(self) -> float | None:
+        """Axis (rad, in [0, pi)) of the attended-orientation peak, or None."""
+        return orientation_of(self._output("attended_orientation"))
+
     def attended_height(self) -> float | None:
         """Height (m) of the attended-height peak, or None."""
         out = self._output("attended_height")
@@ -231,3 +262,15 @@ class PerceptionInterface:
         if weights.sum() <= 0:
             return None
         return float((weights * self._height_centres).sum() / weights.sum())
+
+
+def orientation_of(code: np.ndarray) -> float | None:
+    """Axis (rad, in [0, pi)) of the supra-threshold part of an orientation code over
+    0 .. 180 deg (the circular mean of doubled angles), or None without a peak."""
+    out = np.asarray(code, float)
+    weights = np.where(out > 0.5, out, 0.0)
+    if weights.sum() <= 0:
+        return None
+    doubled = 2 * np.pi * np.arange(out.size) / out.size
+    mean = math.atan2((weights * np.sin(doubled)).sum(), (weights * np.cos(doubled)).sum())
+    return (mean / 2) % math.pi

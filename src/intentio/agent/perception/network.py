@@ -20,7 +20,8 @@ Spaces (MODEL.md 4.2, 4.3; sizes from :class:`PerceptionParameters`):
   transform of a sensor map or of a field output into an ExternalInput, see
   :mod:`.interface`).
 * **features**: ``cue_colour`` / ``attended_colour`` (cyclic hue), ``cue_shape`` /
-  ``attended_shape`` (one node per shape), ``attended_height`` (1-D).
+  ``attended_shape`` (one node per shape), ``attended_height`` (1-D), ``attended_orientation``
+  (the footprint axis of a long object, cyclic over 180 deg; round objects give none).
 
 The saccade EB (MODEL.md 2.2 template): ``search`` (the search intention, from the ``task``
 port) drives ``saccade.intention``, which boosts ``saccade.target`` where the priority peak is;
@@ -60,6 +61,7 @@ SENSORS = (
     "fovea.hue",
     "fovea.shape",
     "fovea.height",
+    "fovea.orientation",
     "table.saliency",
     "table.guidance",
     "table.gaze",
@@ -129,6 +131,7 @@ def build_perception(
         "fovea.hue": (*fovea, n_hue),
         "fovea.shape": (*fovea, n_shape),
         "fovea.height": (*fovea, n_height),
+        "fovea.orientation": (*fovea, p.orientation_samples),
         "table.saliency": table,
         "table.guidance": table,
         "table.gaze": table,
@@ -169,8 +172,8 @@ def build_perception(
         "attended_colour": ("attended_colour", (n_hue,)),
         "attended_shape": ("attended_shape", (n_shape,)),
         "attended_height": ("attended_height", (n_height,)),
+        "attended_orientation": ("attended_orientation", (p.orientation_samples,)),
         "priority": ("priority", table),
-        "last_view": ("last_view", table),  # the relation network's occupied places
         "saccade_target": ("saccade.target", table),
         "fixation": ("saccade.cos", ()),
         "mismatch": ("mismatch", ()),
