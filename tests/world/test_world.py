@@ -208,9 +208,9 @@ def test_a_gripper_yaw_beyond_the_wrist_range_is_taken_the_other_way_round(turn)
     # the wrist roll at the end of its range (as after earlier grasps): a yaw a quarter turn
     # further that way is out of reach, but the fingers are alike, so the controller turns
     # the other way to the same finger axis (yaw + 180 deg)
-    from intentio.world.robot import ARM_JOINTS
-
     import mujoco
+
+    from intentio.world.robot import ARM_JOINTS
 
     world = World(load_scene(FIG1), width=64, height=48)
     arm, ik = world.arm, world.arm.ik
@@ -231,3 +231,18 @@ def test_a_gripper_yaw_beyond_the_wrist_range_is_taken_the_other_way_round(turn)
     axis = ik.data.site_xmat[ik.site].reshape(3, 3)[:, 0]
     error = abs(math.atan2(axis[1], axis[0]) - yaw) % math.pi  # the finger axis, either way
     assert min(error, math.pi - error) < math.radians(3.0)
+
+
+def test_a_jittering_yaw_request_keeps_the_wrist_where_it_is():
+    # a perceived axis varies by a degree from step to step: the controller keeps its choice
+    # of the way round (it swung half a turn back and forth, and knocked a donut over)
+    world = World(load_scene(FIG1), width=64, height=48)
+    arm = world.arm
+    rng = np.random.default_rng(0)
+    chosen = []
+    for _ in range(50):
+        arm.command(arm.setpoint, math.radians(-90.0 + rng.uniform(-1.5, 1.5)))
+        arm.update(0.02)
+        chosen.append(arm.target_yaw)
+    assert max(chosen) - min(chosen) < 1e-12
+    assert abs(abs(math.degrees(chosen[0])) - 90.0) < 1.5

@@ -28,7 +28,7 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
 * **grasp yaw**: an orientation memory per object index (the same builder as the heights) is
   written with perception's attended orientation (the footprint axis of a long object) on the
   match; the read-out of the target's row turns the gripper across that axis
-  (:meth:`Agent.grasp_yaw`); round objects write none and the yaw stays.
+  (:meth:`Agent.grasp_yaw`); round objects write none and the gripper keeps its default yaw.
 * **anchors**: the relation network reads the anchor's place from index memory; an anchor not
   yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
   searched first, selected by the conceptual structure's ``NEED`` nodes (see concepts.py).
@@ -72,6 +72,8 @@ from .ports import InputPort, OutputPort, wire
 from .relations import Relations, build_relations, relation_selection
 from .scene_memory import SceneMemory, build_scene_memory, recall_on_table_grid
 from .table_grid import TableGrid
+
+DEFAULT_YAW = 0.0  # rad: the gripper's yaw at the start (fingers closing along the table's x)
 
 
 @dataclass(frozen=True)
@@ -272,13 +274,14 @@ class Agent:
         """The gripper yaw for the current target: its remembered footprint axis (the
         orientation memory's row of the target role) turned by 90 deg, so the fingers close
         across the object; the equivalent yaw (the gripper is symmetric) nearest the last
-        one. Without a remembered axis (a round object, or no target) the yaw stays."""
+        one. Without a remembered axis (a round object, or no target) the gripper takes its
+        default yaw again, as it takes its rest posture (a donut grasped with the yaw left from
+        a banana was put 3.8 cm off its plate, Figure 1 seed 0)."""
         recall = self.arch[self.network.orientations.outputs["recall.target"].element].output
         axis = orientation_of(np.max(recall, axis=0))
-        if axis is not None:
-            across = axis + math.pi / 2
-            self.yaw = min((across + k * math.pi for k in range(-2, 3)),
-                           key=lambda y: abs(y - self.yaw))  # fmt: skip
+        wanted = DEFAULT_YAW if axis is None else axis + math.pi / 2
+        self.yaw = min((wanted + k * math.pi for k in range(-2, 3)),
+                       key=lambda y: abs(y - self.yaw))  # fmt: skip
         return self.yaw
 
     def _vision_due(self) -> bool:

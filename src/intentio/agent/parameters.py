@@ -629,7 +629,9 @@ class PerceptionParameters:
     # seen before it moved is found by looking again
     viewed_decay: float = 6000.0
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
-    # camera looks elsewhere: built within ~100 ms, no decay within a search (1e7 ms ~ 3 h)
+    # camera looks elsewhere: built within ~100 ms, no decay of their own (1e7 ms ~ 3 h); the
+    # Preshape's sigmoid (0.001 for no input) still pulls an unfed trace down at 1/1000 of the
+    # build rate (time constant ~40 s), which a search of a few seconds does not notice
     trace_build: float = 40.0
     trace_decay: float = 1e7
     # the IOR belongs to one search: its trace holds the IOR field only through the search

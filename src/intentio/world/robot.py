@@ -97,6 +97,8 @@ class ArmIK:
 
 
 REACH_ITERATIONS = 60  # IK iterations that tell whether a wrist yaw is within its range
+YAW_SAME = math.radians(5.0)  # a requested finger axis this close to the last is the same
+YAW_SLACK = math.radians(5.0)  # the IK reaching a yaw within this has it in range
 
 
 class ArmController:
@@ -120,9 +122,20 @@ class ArmController:
         are alike, so ``yaw`` and ``yaw + pi`` grasp the same way: the one the wrist reaches
         from where it is (its joint range ends near the home posture's) is taken."""
         self.target = None if target is None else np.asarray(target, dtype=float)
-        if yaw is not None and yaw != self._requested_yaw:
-            self._requested_yaw = float(yaw)
-            self.target_yaw = min((float(yaw), float(yaw) + math.pi), key=self._unreachable)
+        if yaw is None:
+            return
+        # the same finger axis as requested before (a perceived axis jitters by a degree or
+        # two): keep the chosen way round, or the wrist would swing half a turn back and forth
+        if abs(_wrapped(2 * (float(yaw) - self._requested_yaw))) / 2 < YAW_SAME:
+            return
+        self._requested_yaw = float(yaw)
+        nearest = self.target_yaw + _wrapped(float(yaw) - self.target_yaw)
+        nearest = nearest - math.pi if nearest - self.target_yaw > math.pi / 2 else nearest
+        nearest = nearest + math.pi if self.target_yaw - nearest > math.pi / 2 else nearest
+        if self._unreachable(nearest) > YAW_SLACK:  # beyond the wrist's range: the other way
+            other = nearest + math.pi if nearest < self.target_yaw else nearest - math.pi
+            nearest = min((nearest, other), key=self._unreachable)
+        self.target_yaw = nearest
 
     def _unreachable(self, yaw: float) -> float:
         """How far (rad) the wrist stays from ``yaw`` here: the IK's remaining error."""
