@@ -129,9 +129,8 @@ class ArmController:
         if abs(_wrapped(2 * (float(yaw) - self._requested_yaw))) / 2 < YAW_SAME:
             return
         self._requested_yaw = float(yaw)
-        nearest = self.target_yaw + _wrapped(float(yaw) - self.target_yaw)
-        nearest = nearest - math.pi if nearest - self.target_yaw > math.pi / 2 else nearest
-        nearest = nearest + math.pi if self.target_yaw - nearest > math.pi / 2 else nearest
+        # the same finger axis nearest the present target (within a quarter turn of it)
+        nearest = self.target_yaw + _wrapped(2 * (float(yaw) - self.target_yaw)) / 2
         if self._unreachable(nearest) > YAW_SLACK:  # beyond the wrist's range: the other way
             other = nearest + math.pi if nearest < self.target_yaw else nearest - math.pi
             nearest = min((nearest, other), key=self._unreachable)
@@ -151,7 +150,7 @@ class ArmController:
             distance = float(np.linalg.norm(delta))
             step = lim.speed * period
             self.setpoint = goal if distance <= step else self.setpoint + delta * step / distance
-        dyaw = (self.target_yaw - self.yaw + math.pi) % (2 * math.pi) - math.pi
+        dyaw = _wrapped(self.target_yaw - self.yaw)
         self.yaw += float(np.clip(dyaw, -lim.yaw_speed * period, lim.yaw_speed * period))
         self.joint_targets = self.ik.solve(self.joint_targets, self.setpoint, self.yaw)
         return self.joint_targets

@@ -48,26 +48,22 @@ def add_attention(b: Parts) -> None:
     b.link("fovea.saliency", "fvf", gain(p.fvf_saliency_gain))
     b.link("fovea.centre", "fvf")
     b.link("saccade.cos", "fvf", expand(fovea), gain(p.fvf_boost))
-    b.field(
-        "attended_colour",
-        (p.hue_samples,),
-        kernels=[gauss(p.colour_excitation, p.colour_sigma, 1)],
-        glob=p.colour_global_inhibition,
-        border="cyclic",
-    )
-    b.field(
-        "attended_height",
-        (p.height_samples,),
-        kernels=[gauss(p.height_excitation, p.height_sigma, 1)],
-        glob=p.height_global_inhibition,
-    )
-    b.field(
-        "attended_orientation",
-        (p.orientation_samples,),
-        kernels=[gauss(p.orientation_excitation, p.orientation_sigma, 1)],
-        glob=p.orientation_global_inhibition,
-        border="cyclic",
-    )
+    # the graded attended features: one selective 1-D field each (name, samples, kernel, border)
+    for name, samples, excitation, sigma, inhibition, border in (
+        ("colour", p.hue_samples, p.colour_excitation, p.colour_sigma,
+         p.colour_global_inhibition, "cyclic"),
+        ("height", p.height_samples, p.height_excitation, p.height_sigma,
+         p.height_global_inhibition, "zero"),
+        ("orientation", p.orientation_samples, p.orientation_excitation, p.orientation_sigma,
+         p.orientation_global_inhibition, "cyclic"),
+    ):  # fmt: skip
+        b.field(
+            f"attended_{name}",
+            (samples,),
+            kernels=[gauss(excitation, sigma, 1)],
+            glob=inhibition,
+            border=border,
+        )
     b.field(
         "attended_shape",
         (len(SHAPES),),
