@@ -50,6 +50,30 @@ def test_agent_without_a_plan_stays_at_rest():
     assert _supra(net) == []
 
 
+def test_an_object_seen_but_never_attended_is_an_occupied_place_for_placements():
+    # layouts 19 and 20 of the trials: a banana put "right of the plate" onto a donut that was
+    # in view but never attended (scene memory holds attended objects only)
+    net = _network(None)
+    arch, grid = net.arch, net.grid
+    sensors = net.perception.sensors
+    occupancy = net.relations.prefix + "occupancy"
+    spot = tuple(int(v) for v in grid.to_samples(0.1, -0.1))
+    seen = np.zeros(grid.shape)
+    seen[spot[0] - 3 : spot[0] + 4, spot[1] - 3 : spot[1] + 4] = 1.0
+    arch[sensors["table.view"]].value = np.ones(grid.shape)
+    arch[sensors["table.saliency"]].value = seen
+    arch.run(duration=400.0)
+    arch[sensors["table.view"]].value = np.zeros(grid.shape)  # the camera turns away
+    arch[sensors["table.saliency"]].value = np.zeros(grid.shape)
+    arch.run(duration=1000.0)
+    held = np.asarray(arch[occupancy].output)
+    assert held[spot] > 0.9
+    assert held[spot[0] + 15, spot[1]] < 0.05  # bare table seen: free
+    arch[sensors["table.view"]].value = np.ones(grid.shape)  # seen bare again: free
+    arch.run(duration=400.0)
+    assert np.asarray(arch[occupancy].output)[spot] < 0.05
+
+
 _FIG1_RUNS: dict[int, tuple[object, list[dict]]] = {}
 
 

@@ -156,6 +156,32 @@ def test_a_search_with_nothing_in_view_looks_where_it_has_not_looked():
     assert out(arch, perception, "failure") > 0.5
 
 
+def test_the_last_view_holds_what_each_place_showed_until_it_is_seen_again():
+    # an object seen at A and bare table at B; the camera turns away (nothing in view): both
+    # are held; B seen with an object now and A bare: the trace follows
+    arch, perception = network(task=False)
+    s = perception.sensors
+    a, b = GRID.to_samples(0.1, 0.1), GRID.to_samples(-0.1, -0.1)
+    a, b = tuple(int(v) for v in a), tuple(int(v) for v in b)
+    arch[s["table.saliency"]].value = blob(GRID.shape, a, 3)
+    arch.run(duration=300.0)
+    arch[s["table.view"]].value = np.zeros(GRID.shape)
+    arch[s["table.saliency"]].value = np.zeros(GRID.shape)
+    arch.run(duration=2000.0)
+    last = out(arch, perception, "last_view")
+    bare = P.last_view_bare
+    # held (cedar's Preshape leaks through its sigmoid at ~1/1000 of the build rate: -5 %)
+    assert last[a] == pytest.approx(1 + bare, rel=0.06)
+    assert last[b] == pytest.approx(bare, rel=0.06)
+    assert last[b] < 1.0 < last[a]
+    arch[s["table.view"]].value = np.ones(GRID.shape)
+    arch[s["table.saliency"]].value = blob(GRID.shape, b, 3)
+    arch.run(duration=300.0)
+    last = out(arch, perception, "last_view")
+    assert last[a] == pytest.approx(bare, abs=0.02)
+    assert last[b] == pytest.approx(1 + bare, abs=0.02)
+
+
 def test_a_place_seen_long_ago_is_explored_again():
     # the whole table was in view, then all of it but one patch: the failure node is on at
     # first, but the memory of having seen the patch fades and the explore field (and so the

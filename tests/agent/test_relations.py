@@ -114,7 +114,7 @@ def test_templates_peak_where_the_relation_says(relation):
         angles = np.linspace(0, 2 * math.pi, 12, endpoint=False)
         d = PARAMS.preferred_distance
         ring = RELATION_TABLE["next_to"].template(d * np.cos(angles), d * np.sin(angles), PARAMS)
-        assert np.allclose(ring, 1.0)
+        assert np.allclose(ring, ring[0]) and ring[0] == pytest.approx(1.0, abs=0.02)
 
 
 def test_relation_selection_picks_the_relation_concepts_in_order():
@@ -195,7 +195,33 @@ def test_occupied_place_is_skipped(fast_backend):
     assert len(found) == 1
     assert np.hypot(*np.subtract(found[0], obstacle)) >= 0.06  # not on the cube
     assert found[0][1] > REFERENCE[1] + 0.05  # still left of the plate
+    # ... round the cube, not past it: the placement still holds (one to two object widths,
+    # within 30 deg; the narrow cones of before put it 22 cm away)
+    assert relation_holds("left_of", found[0], REFERENCE, PARAMS)
     assert arch[relations.outputs["cos"].element].output > 0.9
+
+
+@pytest.mark.parametrize(
+    "relation, reference, room",
+    [("right_of", (0.05, -0.07), 0.045), ("left_of", (0.05, 0.11), 0.03)],
+    ids=["18 cm from the edge", "14 cm from the edge"],
+)
+def test_a_place_beside_a_reference_near_the_edge_keeps_off_the_edge(
+    relation, reference, room, fast_backend
+):
+    # the preferred place (15 cm beside the reference) lies 3 cm from the edge, or beyond it:
+    # the placement moves in, and still holds (the window leaves 4 cm for the 14 cm case)
+    arch, relations = scripted(fast_backend)
+    arch["test.reference"].value = disc(reference, PARAMS.reference_radius)
+    arch["test.occupied"].value = disc(reference, 0.07)
+    select(arch, relation)
+    arch.run(duration=1000.0)
+    found = peaks(arch[relations.outputs["location"].element].output)
+    assert len(found) == 1
+    y_max = GRID.y_min + GRID.cols * GRID.resolution
+    to_edge = found[0][1] - GRID.y_min if relation == "right_of" else y_max - found[0][1]
+    assert to_edge >= room
+    assert relation_holds(relation, found[0], reference, PARAMS)
 
 
 @pytest.mark.parametrize(

@@ -24,7 +24,8 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
 * **Transport's task** waits for both roles (``roles`` node array, one node per action concept:
   the produced action AND two found roles, as the paper's "target searched, then reference,
   then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
-* **occupied places** for the relation network: scene memory's memory summed over hue.
+* **occupied places** for the relation network: perception's last view of the table (every
+  object that was in view, attended or not; a place seen bare since is free).
 * **grasp yaw**: an orientation memory per object index (the same builder as the heights) is
   written with perception's attended orientation (the footprint axis of a long object) on the
   match; the read-out of the target's row turns the gripper across that axis
@@ -148,9 +149,10 @@ def build_agent(
     wire(arch, c["object"], scene.inputs["cue_hue"], WeightMatrix(hue_cue))
     wire(arch, scene.outputs["recall"], pi["recall"], recall_on_table_grid(scene),
          StaticGain(p.recall_gain))  # fmt: skip
-    coarse = scene.memory_grid.shape
-    wire(arch, scene.outputs["memory"], relations.inputs["occupied"],
-         Projection((0, 1, None), coarse, "max"), recall_on_table_grid(scene))  # fmt: skip
+    # occupied places: the table as last seen, every object that was in view (attended or
+    # not; scene memory holds attended objects only, and a banana was put onto a donut seen
+    # in passing but never attended: layouts 19 and 20 of the trials)
+    wire(arch, pe["last_view"], relations.inputs["occupied"], StaticGain(p.occupied_gain))
 
     # found: the search CoS or the relation CoS is the match of the searched object
     for found in (pe["match"], relations.outputs["cos"]):

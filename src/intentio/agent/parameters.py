@@ -293,10 +293,18 @@ class RelationParameters:
     # banana (footprint radius 6.3 cm) beside a plate (7 cm) still leaves a gap of ~2 cm
     object_width: float = 0.10
     preferred_distance: float = 0.15
-    angular_sigma: float = 0.35  # MODEL.md 6.2 simulated check: one peak within ~10 deg
-    # log units: the cone's weight halves at 0.6x and 1.7x the distance; 0.3 was too narrow
-    # for a placement to move past an object lying at the preferred place (no peak formed)
-    radial_sigma: float = 0.45
+    # a broad preference for the axis and the preferred distance (log units for the latter) ...
+    angular_sigma: float = 0.8
+    radial_sigma: float = 1.0
+    # ... within a window where the relation holds (the report's geometry with a margin):
+    # logistic edges 1 cm inside one and two object widths and at 0.45 rad (26 deg) off the
+    # axis. A placement moved aside by an object at the preferred place goes round it and
+    # still holds; narrow cones (0.35 rad, 0.45) sent it past the object, 22 cm away, or
+    # formed no peak (layouts 19, 20 of the trials); wider ones alone, 39 deg off the axis
+    window_margin: float = 0.01
+    window_softness: float = 0.008
+    window_angle: float = 0.45
+    window_angle_softness: float = 0.04
     # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
     # (radius ~5 cm) as strong as the cones' (equal transform peaks)
     spot_sigma: float = 0.05
@@ -319,16 +327,24 @@ class RelationParameters:
     excitation_sigma: float = 0.03  # m (3 samples of the 1 cm grid)
     global_inhibition: float = -0.05
     # the transform's peak for a recalled reference peak of `reference_radius`: below threshold
-    # alone; the Place boost (3.5) lifts it to +3 so only an intended placement forms a peak
-    transform_amplitude: float = 4.5
+    # alone; the Place boost (4) lifts it to +3.8 so only an intended placement forms a peak,
+    # also where an object covers the best places and only the window's rim is free (+0.5
+    # short of threshold with 4.5 and 3.5: layout 19 of the trials stalled)
+    transform_amplitude: float = 4.8
     reference_radius: float = 0.05  # a recalled index-memory peak: ~90 output samples (measured)
-    boost_gain: float = 3.5
+    boost_gain: float = 4.0
     # occupied places (input-driven field): an object's footprint (output ~1) reaches
     # -5 + 6 = +1, the reference's own footprint is cancelled by its recalled location (-6);
     # the output, blurred so the placed object's centre keeps its radius away, inhibits
     occupancy_gain: float = 6.0
     occupancy_inhibition: float = 12.0
     occupancy_sigma: float = 0.025
+    # the table's edge inhibits placements near it, 10 x exp(-d^2 / 2 sigma^2) at distance d:
+    # -10 at the edge, -2.5 at 2 cm, -0.4 at 3 cm (a banana placed 3 cm from the edge fell off
+    # the table: layout 9 of the trials; a hard 6 cm band, or sigma 1.5 cm, left no place
+    # beside a plate 14 cm from the edge, where the window leaves 4 cm)
+    edge_sigma: float = 0.012
+    edge_inhibition: float = 10.0
     # -- CoS node: on while the location field holds a peak --------------------------------
     # slow: the CoS rises ~125 ms after the first peak, when the competition between places
     # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
@@ -628,6 +644,9 @@ class PerceptionParameters:
     # (10 x e^(-t/6 s) < 1.6) is a candidate again, so an object moved into a part of the table
     # seen before it moved is found by looking again
     viewed_decay: float = 6000.0
+    # the last view's level for bare table: just above the trace's threshold (0.5), so a
+    # viewed place is followed whether it shows table (0.55) or an object (1.55)
+    last_view_bare: float = 0.55
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay of their own (1e7 ms ~ 3 h); the
     # Preshape's sigmoid (0.001 for no input) still pulls an unfed trace down at 1/1000 of the
@@ -882,6 +901,9 @@ class AgentParameters:
     # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot
     # were never looked at again and the search failed) ...
     recall_gain: float = 1.0
+    # the last view into the relation network's occupancy (port gain 6): an object (1.55)
+    # -5 + 7.4 > 0, bare table (0.55) -2.4, the reference's own place (less 6) -3.6
+    occupied_gain: float = 0.8
 
     def __post_init__(self) -> None:
         for name, value, unit in (

@@ -35,8 +35,8 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
     relational object (``gate`` = cos, ``location`` = location, ``index`` = its object index)
     and to be that object's match for the conceptual structure.
 
-Wire ``occupied`` from the objects on the table (scene memory), not from index memory's
-relational slices: the written location would then inhibit itself.
+Wire ``occupied`` from the objects on the table (in the agent: perception's last view), not
+from index memory's relational slices: the written location would then inhibit itself.
 """
 
 from __future__ import annotations
@@ -53,6 +53,7 @@ from intentio.dft import (
     Architecture,
     Convolution,
     ExpSigmoid,
+    ExternalInput,
     FieldConvolution,
     GaussKernel,
     NeuralField,
@@ -72,6 +73,12 @@ def _wrapped(angle):
     return np.pi - np.mod(np.pi - np.asarray(angle, float), 2 * np.pi)
 
 
+def _inside(value, limit, softness):
+    """A logistic step from 0 below ``limit`` to 1 above it, ``softness`` wide."""
+    with np.errstate(over="ignore"):
+        return 1.0 / (1.0 + np.exp((limit - np.asarray(value, float)) / softness))
+
+
 @dataclass(frozen=True)
 class SpatialRelation:
     """One relation concept: where it puts a target relative to its reference."""
@@ -89,9 +96,12 @@ class SpatialRelation:
         with np.errstate(divide="ignore"):
             log_ratio = np.log(distance / p.preferred_distance)
         value = np.exp(-(log_ratio**2) / (2 * p.radial_sigma**2))
+        value = value * _inside(distance, p.object_width + p.window_margin, p.window_softness)
+        value = value * _inside(-distance, -2 * p.object_width + p.window_margin, p.window_softness)
         if self.direction is not None:
             angle = _wrapped(np.arctan2(dy, dx) - self.direction)
             value = value * np.exp(-(angle**2) / (2 * p.angular_sigma**2))
+            value = value * _inside(-np.abs(angle), -p.window_angle, p.window_angle_softness)
         return np.where(distance > 0, value, 0.0)
 
     def distance_to_ideal(self, offset: np.ndarray, p: RelationParameters) -> float:
@@ -175,6 +185,17 @@ def distance_to_ideal(
     reference at ``reference_xy`` (see :meth:`SpatialRelation.distance_to_ideal`)."""
     p = params or RelationParameters()
     return spatial_relation(relation).distance_to_ideal(_offset(target_xy, reference_xy), p)
+
+
+def edge_nearness(grid: TableGrid, sigma: float) -> np.ndarray:
+    """How near each table-grid sample is to the table's edge: exp(-d^2 / 2 sigma^2) of its
+    distance d (m) to the nearest edge (1 at the edge)."""
+    rows, cols = np.indices(grid.shape)
+    x, y = grid.to_metres(rows, cols)
+    x_max = grid.x_min + grid.rows * grid.resolution
+    y_max = grid.y_min + grid.cols * grid.resolution
+    room = np.minimum.reduce([x - grid.x_min, x_max - x, y - grid.y_min, y_max - y])
+    return np.exp(-(room**2) / (2 * sigma**2))
 
 
 def template_offsets(grid: TableGrid, params: RelationParameters) -> tuple[np.ndarray, np.ndarray]:
@@ -278,6 +299,9 @@ def build_relations(
     blur = Convolution(GaussKernel(1.0, sigmas=(p.occupancy_sigma / grid.resolution,) * 2))
     arch.connect(reference, occupancy, StaticGain(-p.occupancy_gain))
     arch.connect(occupancy, location, blur, StaticGain(-p.occupancy_inhibition))
+    edge = arch.add(ExternalInput(prefix + "table_edge", grid.shape))
+    edge.value = edge_nearness(grid, p.edge_sigma)
+    arch.connect(edge, location, StaticGain(-p.edge_inhibition))
     arch.connect(location, cos, Projection((None, None), (), "max"), StaticGain(p.cos_gain))
     weights = p.template_gain * templates.reshape(count, -1).T
     inputs = {

@@ -174,6 +174,7 @@ def build_perception(
         "attended_height": ("attended_height", (n_height,)),
         "attended_orientation": ("attended_orientation", (p.orientation_samples,)),
         "priority": ("priority", table),
+        "last_view": ("last_view", table),  # the relation network's occupied places
         "saccade_target": ("saccade.target", table),
         "fixation": ("saccade.cos", ()),
         "mismatch": ("mismatch", ()),

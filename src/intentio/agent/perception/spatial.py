@@ -69,6 +69,13 @@ def add_priority(b: Parts) -> None:
     b.link("explore.lattice", "explore", gain(p.explore_lattice_gain))
     b.link("viewed", "explore", gain(-p.explore_viewed_inhibition))
     b.link("explore", "priority", gain(p.explore_gain))
+    # the table as it looked when last in view (beyond the paper): a trace that follows the
+    # view (bare table -> ``last_view_bare``, an object -> 1 + that) and holds out of view, so
+    # an object seen only in passing, never attended, is still there for a placement, and a
+    # place seen bare since is free again
+    b.arch.add(Preshape(b.name("last_view"), table, p.trace_build, p.trace_decay))
+    b.link("table.saliency", "last_view")
+    b.link("table.view", "last_view", gain(p.last_view_bare))
     b.link("table.guidance", "priority", gain(p.guidance_gain))
     b.field(
         "ior", table, tau=p.ior_tau, kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)]
