@@ -182,6 +182,24 @@ def test_the_last_view_holds_what_each_place_showed_until_it_is_seen_again():
     assert last[b] == pytest.approx(1 + bare, abs=0.02)
 
 
+def test_a_place_where_an_object_was_is_no_candidate_once_seen_bare():
+    # an object seen at A is the priority map's candidate, also with the camera turned away;
+    # seen again without it (carried off), A is no candidate any more
+    arch, perception = network(task=False)
+    s = perception.sensors
+    a = tuple(int(v) for v in GRID.to_samples(0.1, 0.1))
+    arch[s["table.saliency"]].value = blob(GRID.shape, a, 3)
+    arch.run(duration=400.0)
+    assert out(arch, perception, "priority")[a] > 0.5
+    arch[s["table.view"]].value = np.zeros(GRID.shape)
+    arch[s["table.saliency"]].value = np.zeros(GRID.shape)
+    arch.run(duration=600.0)
+    assert out(arch, perception, "priority")[a] > 0.5  # out of view: still there
+    arch[s["table.view"]].value = np.ones(GRID.shape)
+    arch.run(duration=600.0)
+    assert out(arch, perception, "priority").max() < 0.5
+
+
 def test_a_place_seen_long_ago_is_explored_again():
     # the whole table was in view, then all of it but one patch: the failure node is on at
     # first, but the memory of having seen the patch fades and the explore field (and so the

@@ -647,6 +647,8 @@ class PerceptionParameters:
     # the last view's level for bare table: just above the trace's threshold (0.5), so a
     # viewed place is followed whether it shows table (0.55) or an object (1.55)
     last_view_bare: float = 0.55
+    # the last view into the ``seen`` field: an object (1.55) -5 + 7.75 > 0, bare table -2.25
+    seen_gain: float = 5.0
     # memory traces (cedar's Preshape) hold what was seen and what was inspected while the
     # camera looks elsewhere: built within ~100 ms, no decay of their own (1e7 ms ~ 3 h); the
     # Preshape's sigmoid (0.001 for no input) still pulls an unfed trace down at 1/1000 of the

@@ -51,10 +51,20 @@ def add_priority(b: Parts) -> None:
     """Priority map, the seen trace and the IOR field with its trace (table plane)."""
     p, table = b.p, b.table
     _add_selective(b, "priority")
-    # where salient things were seen: a trace of the table saliency, so an object stays a
-    # candidate after the camera has turned away (MODEL.md 4.1's spatial memory, minimal)
-    b.arch.add(Preshape(b.name("seen"), table, p.trace_build, p.trace_decay))
-    b.link("table.saliency", "seen")
+    # the table as it looked when last in view (beyond the paper): a trace that follows the
+    # view (bare table -> ``last_view_bare``, an object -> 1 + that) and holds out of view, so
+    # an object stays there after the camera has turned away, also one seen only in passing
+    # (the placements' occupancy), and a place seen bare since is free again
+    b.arch.add(Preshape(b.name("last_view"), table, p.trace_build, p.trace_decay))
+    b.link("table.saliency", "last_view")
+    b.link("table.view", "last_view", gain(p.last_view_bare))
+    # where objects were when last seen (MODEL.md 4.1's spatial memory, minimal): the last
+    # view's objects, an input-driven field, are the priority map's candidates. A trace of
+    # the saliency alone never forgot: after a few transports it held every place an object
+    # had passed through, and the priority map, its inhibition spread over all of them,
+    # formed no peak (the search failed with the red cube in view: layout 3 of the trials)
+    b.field("seen", table)
+    b.link("last_view", "seen", gain(p.seen_gain))
     b.link("seen", "priority", gain(p.saliency_gain))
     # where the camera has never looked (beyond the paper): a lattice of spots over the table,
     # minus the trace of the table seen in view, selected one at a time by the explore field;
@@ -69,13 +79,6 @@ def add_priority(b: Parts) -> None:
     b.link("explore.lattice", "explore", gain(p.explore_lattice_gain))
     b.link("viewed", "explore", gain(-p.explore_viewed_inhibition))
     b.link("explore", "priority", gain(p.explore_gain))
-    # the table as it looked when last in view (beyond the paper): a trace that follows the
-    # view (bare table -> ``last_view_bare``, an object -> 1 + that) and holds out of view, so
-    # an object seen only in passing, never attended, is still there for a placement, and a
-    # place seen bare since is free again
-    b.arch.add(Preshape(b.name("last_view"), table, p.trace_build, p.trace_decay))
-    b.link("table.saliency", "last_view")
-    b.link("table.view", "last_view", gain(p.last_view_bare))
     b.link("table.guidance", "priority", gain(p.guidance_gain))
     b.field(
         "ior", table, tau=p.ior_tau, kernels=[gauss(p.ior_excitation, p.ior_excitation_sigma, 2)]
