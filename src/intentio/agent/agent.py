@@ -117,7 +117,7 @@ def build_agent(
     orientations = build_feature_memory(
         arch, n_o, np.eye(n_axis), p.orientations, "orientations.", "orientation", ("target",)
     )
-    relations = build_relations(arch, grid, p.relations)
+    relations = build_relations(arch, grid, p.relations, axis_samples=n_axis)
     motor = build_motor(arch, grid, n_o, p.motor)
     roles = _add_roles(arch, p, n_o)
     vacancy = arch.add(ExternalInput("sensor.vacancy", grid.shape)).name
@@ -168,6 +168,9 @@ def build_agent(
     wire(arch, pe["attended_orientation"], orientations.inputs["orientation"])
     wire(arch, pe["match"], orientations.inputs["gate"])
     wire(arch, c["target"], orientations.inputs["read.target"])
+    # the target's remembered axis: a long object's footprint for its placement
+    wire(arch, orientations.outputs["recall.target"], relations.inputs["carried_axis"],
+         Projection((None, 0), (n_axis,), "max"))  # fmt: skip
 
     # conceptual structure -> motor: the task once both roles are found, the role indices
     wire(arch, OutputPort(roles), motor.inputs["task"])

@@ -343,6 +343,14 @@ class RelationParameters:
     # -10 at the edge, -2.5 at 2 cm, -0.4 at 3 cm (a banana placed 3 cm from the edge fell off
     # the table: layout 9 of the trials; a hard 6 cm band, or sigma 1.5 cm, left no place
     # beside a plate 14 cm from the edge, where the window leaves 4 cm)
+    # a long carried object (a banana, 15 cm): its footprint bar, 6 cm each way from the
+    # centre (the blur above covers the rest), 1 cm across; input-driven (-5 + 8 on the bar),
+    # and each occupied sample under the bar inhibits by 2 (a bar end 3 cm over a cube: -6)
+    footprint_radius: float = 0.08
+    footprint_half_length: float = 0.06
+    footprint_sigma: float = 0.01
+    footprint_gain: float = 8.0
+    footprint_inhibition: float = 2.0
     edge_sigma: float = 0.012
     edge_inhibition: float = 10.0
     # -- CoS node: on while the location field holds a peak --------------------------------
