@@ -367,3 +367,5 @@ def test_parameters_refuse_a_transform_that_fires_without_the_boost():
         RelationParameters(transform_amplitude=5.5)
     with pytest.raises(ValueError, match="object widths"):
         RelationParameters(preferred_distance=0.3)
+    with pytest.raises(ValueError, match="footprint_half_length"):
+        RelationParameters(footprint_radius=0.05)

@@ -25,7 +25,8 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   the produced action AND two found roles, as the paper's "target searched, then reference,
   then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
 * **occupied places** for the relation network: perception's last view of the table (every
-  object that was in view, attended or not; a place seen bare since is free).
+  object that was in view, attended or not; a place seen bare since is free); the target's
+  remembered axis gives a long object's footprint, which dilates them.
 * **grasp yaw**: an orientation memory per object index (the same builder as the heights) is
   written with perception's attended orientation (the footprint axis of a long object) on the
   match; the read-out of the target's row turns the gripper across that axis

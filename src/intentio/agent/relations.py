@@ -7,7 +7,8 @@ reference itself.
 
 :data:`RELATION_TABLE` has one entry per relation concept of the vocabulary. Each entry gives
 its spatial template (cedar's ``SpatialTemplate``: a Gaussian over the direction angle and the
-log distance of an offset from the reference, zero at zero offset; a flat angle makes a ring;
+log distance of an offset from the reference, zero at zero offset, here cut off by logistic
+edges at a window inside the geometry that judges it; a flat angle makes a ring;
 ``on_top_of`` is a Gaussian spot at zero offset) and the geometry that judges a placement from
 ground truth (:func:`relation_holds`, :func:`distance_to_ideal`).
 
