@@ -201,42 +201,6 @@ def test_occupied_place_is_skipped(fast_backend):
     assert arch[relations.outputs["cos"].element].output > 0.9
 
 
-def _axis_code(degrees: float, samples: int = 18) -> np.ndarray:
-    """An orientation code (cyclic over 180 deg) with its peak at ``degrees``."""
-    d = np.abs(np.arange(samples) - degrees / 180 * samples)
-    d = np.minimum(d, samples - d)
-    return np.exp(-(d**2) / 2)
-
-
-def _to_segment(point, centre, axis_degrees: float, half_length: float) -> float:
-    """Distance (m) from ``point`` to the segment of ``half_length`` each way along the axis."""
-    u = np.array([math.cos(math.radians(axis_degrees)), math.sin(math.radians(axis_degrees))])
-    offset = np.subtract(point, centre)
-    along = float(np.clip(offset @ u, -half_length, half_length))
-    return float(np.hypot(*(offset - along * u)))
-
-
-@pytest.mark.parametrize("carried", ["round", "long"])
-def test_a_long_carried_object_keeps_its_ends_off_the_neighbours(carried, fast_backend):
-    # a cube 8 cm behind the preferred place left of the plate: a round object fits there,
-    # a banana lying along x (7.5 cm each way) would rest one end on the cube
-    arch, relations = scripted(fast_backend)
-    cube = (REFERENCE[0] + 0.08, REFERENCE[1] + PARAMS.preferred_distance)
-    arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
-    arch["test.occupied"].value = disc(REFERENCE, 0.07) + disc(cube, 0.03)
-    arch["test.carried_axis"].value = _axis_code(0.0) if carried == "long" else 0.0
-    select(arch, "left_of")
-    arch.run(duration=1000.0)
-    found = peaks(arch[relations.outputs["location"].element].output)
-    assert len(found) == 1
-    assert relation_holds("left_of", found[0], REFERENCE, PARAMS)
-    clearance = _to_segment(cube, found[0], 0.0, 0.075)  # the banana's ends
-    if carried == "long":
-        assert clearance >= 0.035  # the cube's half-width and a gap
-    else:
-        assert clearance < 0.035  # the round object's place: a banana's end would be on it
-
-
 @pytest.mark.parametrize(
     "relation, reference, room",
     [("right_of", (0.05, -0.07), 0.045), ("left_of", (0.05, 0.11), 0.03)],
@@ -367,5 +331,3 @@ def test_parameters_refuse_a_transform_that_fires_without_the_boost():
         RelationParameters(transform_amplitude=5.5)
     with pytest.raises(ValueError, match="object widths"):
         RelationParameters(preferred_distance=0.3)
-    with pytest.raises(ValueError, match="footprint_half_length"):
-        RelationParameters(footprint_radius=0.05)

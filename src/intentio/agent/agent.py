@@ -25,8 +25,7 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   the produced action AND two found roles, as the paper's "target searched, then reference,
   then Transport"); Transport's CoS is the conceptual structure's ``motor_cos``.
 * **occupied places** for the relation network: perception's last view of the table (every
-  object that was in view, attended or not; a place seen bare since is free); the target's
-  remembered axis gives a long object's footprint, which dilates them.
+  object that was in view, attended or not; a place seen bare since is free).
 * **grasp yaw**: an orientation memory per object index (the same builder as the heights) is
   written with perception's attended orientation (the footprint axis of a long object) on the
   match; the read-out of the target's row turns the gripper across that axis
@@ -118,7 +117,7 @@ def build_agent(
     orientations = build_feature_memory(
         arch, n_o, np.eye(n_axis), p.orientations, "orientations.", "orientation", ("target",)
     )
-    relations = build_relations(arch, grid, p.relations, axis_samples=n_axis)
+    relations = build_relations(arch, grid, p.relations)
     motor = build_motor(arch, grid, n_o, p.motor)
     roles = _add_roles(arch, p, n_o)
     vacancy = arch.add(ExternalInput("sensor.vacancy", grid.shape)).name
@@ -169,9 +168,6 @@ def build_agent(
     wire(arch, pe["attended_orientation"], orientations.inputs["orientation"])
     wire(arch, pe["match"], orientations.inputs["gate"])
     wire(arch, c["target"], orientations.inputs["read.target"])
-    # the target's remembered axis: a long object's footprint for its placement
-    wire(arch, orientations.outputs["recall.target"], relations.inputs["carried_axis"],
-         Projection((None, 0), (n_axis,), "max"))  # fmt: skip
 
     # conceptual structure -> motor: the task once both roles are found, the role indices
     wire(arch, OutputPort(roles), motor.inputs["task"])

@@ -339,14 +339,6 @@ class RelationParameters:
     occupancy_gain: float = 6.0
     occupancy_inhibition: float = 12.0
     occupancy_sigma: float = 0.025
-    # a long carried object (a banana, 15 cm): its footprint bar, 6 cm each way from the
-    # centre (the blur above covers the rest), 1 cm across; input-driven (-5 + 8 on the bar),
-    # and each occupied sample under the bar inhibits by 2 (a bar end 3 cm over a cube: -6)
-    footprint_radius: float = 0.08
-    footprint_half_length: float = 0.06
-    footprint_sigma: float = 0.01
-    footprint_gain: float = 8.0
-    footprint_inhibition: float = 2.0
     # the table's edge inhibits placements near it, 10 x exp(-d^2 / 2 sigma^2) at distance d:
     # -10 at the edge, -2.5 at 2 cm, -0.4 at 3 cm: placements end 3-5 cm or more from it (3 cm
     # before, with nothing against it; a hard 6 cm band, or sigma 1.5 cm, left no place beside
@@ -368,12 +360,6 @@ class RelationParameters:
                 "RelationParameters: preferred_distance must lie between one and two "
                 f"object widths ({self.object_width} .. {2 * self.object_width} m), got "
                 f"{self.preferred_distance}"
-            )
-        if self.footprint_radius < self.footprint_half_length:
-            raise ValueError(
-                "RelationParameters: footprint_radius must cover footprint_half_length "
-                f"({self.footprint_radius} < {self.footprint_half_length}); the footprint "
-                "kernel would cut the carried object's ends off"
             )
         if self.template_radius <= self.preferred_distance:
             raise ValueError(

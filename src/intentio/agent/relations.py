@@ -25,15 +25,11 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
 ``occupancy`` (rows x cols, input-driven)
     The footprints of the objects on the table (input ``occupied``, ~1 over each object) less
     the reference's own place, so ``on_top_of`` is not blocked by the object it names.
-``footprint`` (K x K offsets, input-driven)
-    The carried object's footprint along its axis (input ``carried_axis``: the target's
-    remembered orientation code; none for round objects) as a bar through the centre.
 ``location`` (rows x cols, selective: local excitation, global inhibition)
     reference * template (``FieldConvolution``, the neural coordinate transform: the template
     moved to the reference, "the region left of the plate"), minus the blurred occupancy (the
-    placed object's centre keeps its radius away from other objects) and the occupancy
-    convolved with the footprint (a long object's ends keep off them too), minus the table's
-    edge, plus the Place boost
+    placed object's centre keeps its radius away from other objects) and the table's edge,
+    plus the Place boost
     (input ``boost``, 0-D). The transform alone stays below threshold; with the boost one
     peak forms.
 ``cos`` (node)
@@ -204,24 +200,6 @@ def edge_nearness(grid: TableGrid, sigma: float) -> np.ndarray:
     return np.exp(-(room**2) / (2 * sigma**2))
 
 
-def footprint_bars(grid: TableGrid, axis_samples: int, params: RelationParameters) -> np.ndarray:
-    """(K*K, axis_samples): per orientation sample (axis k x 180 / axis_samples deg from +x
-    toward +y, as perception's attended orientation), a bar through the kernel's centre as
-    long as a long carried object (``footprint_half_length`` each way) and Gaussian across."""
-    half = round(params.footprint_radius / grid.resolution)
-    steps = np.arange(-half, half + 1) * grid.resolution
-    dx, dy = np.meshgrid(steps, steps, indexing="ij")
-    bars = []
-    for k in range(axis_samples):
-        axis = math.pi * k / axis_samples
-        along = dx * math.cos(axis) + dy * math.sin(axis)
-        across = -dx * math.sin(axis) + dy * math.cos(axis)
-        bar = np.exp(-(across**2) / (2 * params.footprint_sigma**2))
-        bar = bar * _inside(-np.abs(along), -params.footprint_half_length, grid.resolution / 2)
-        bars.append(bar.ravel())
-    return np.stack(bars, axis=1)
-
-
 def template_offsets(grid: TableGrid, params: RelationParameters) -> tuple[np.ndarray, np.ndarray]:
     """Offsets (dx, dy) m of the template field's samples; the centre sample is zero offset
     (rows along x, columns along y, as the table grid)."""
@@ -281,17 +259,13 @@ def build_relations(
     grid: TableGrid,
     params: RelationParameters | None = None,
     prefix: str = "relations.",
-    axis_samples: int = 18,
 ) -> Relations:
-    """Add the spatial-relation sub-network under ``prefix``; return its ports.
-    ``axis_samples``: the samples of the ``carried_axis`` input (an orientation code over
-    0 .. 180 deg)."""
+    """Add the spatial-relation sub-network under ``prefix``; return its ports."""
     p = params or RelationParameters()
     templates = relation_templates(grid, p)
     count, size = templates.shape[0], templates.shape[1]
     template, reference = prefix + "template", prefix + "reference"
     occupancy, location, cos = prefix + "occupancy", prefix + "location", prefix + "cos"
-    footprint = prefix + "footprint"
     sigmoid = AbsSigmoid(beta=p.beta)
 
     def input_driven(name: str, sizes: tuple[int, ...], **options) -> None:
@@ -327,14 +301,6 @@ def build_relations(
     blur = Convolution(GaussKernel(1.0, sigmas=(p.occupancy_sigma / grid.resolution,) * 2))
     arch.connect(reference, occupancy, StaticGain(-p.occupancy_gain))
     arch.connect(occupancy, location, blur, StaticGain(-p.occupancy_inhibition))
-    # a long carried object's footprint along its remembered axis: the occupied places
-    # dilated by it (configuration space), so the object's ends keep off its neighbours too
-    # (a banana placed with one end on a cube rolled off the table: layout 9 of the trials)
-    bars = footprint_bars(grid, axis_samples, p)
-    k = round(math.sqrt(bars.shape[0]))
-    input_driven(footprint, (k, k))
-    arch.connect(occupancy, location, FieldConvolution(footprint),
-                 StaticGain(-p.footprint_inhibition))  # fmt: skip
     edge = arch.add(ExternalInput(prefix + "table_edge", grid.shape))
     edge.value = edge_nearness(grid, p.edge_sigma)
     arch.connect(edge, location, StaticGain(-p.edge_inhibition))
@@ -349,11 +315,6 @@ def build_relations(
         ),
         "occupied": InputPort(
             occupancy, couplings=(StaticGain(p.occupancy_gain),), shape=grid.shape
-        ),
-        "carried_axis": InputPort(
-            footprint,
-            couplings=(WeightMatrix(p.footprint_gain * bars, (k, k)),),
-            shape=(axis_samples,),
         ),
         "boost": InputPort(
             location, couplings=(Projection((), grid.shape), StaticGain(p.boost_gain)), shape=()
