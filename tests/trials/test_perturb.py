@@ -19,7 +19,7 @@ from intentio.world.scene import check_scene
 def test_perturb_moves_a_later_target_while_the_robot_is_busy(fig1, tmp_path):
     plan_path, scene_path = fig1
     plan, scene = load_plan(plan_path), load_scene(scene_path)
-    (task,) = plan_tasks(plan_path, scene_path, [1], 0, SweepOptions(max_time_s=6.0, perturb=True),
+    (task,) = plan_tasks(plan_path, scene_path, [0], 0, SweepOptions(max_time_s=6.0, perturb=True),
                          tmp_path, scene)  # fmt: skip
     row = run_one(task)
     assert row["status"] == "done", row["error"]
@@ -37,7 +37,7 @@ def test_perturb_moves_a_later_target_while_the_robot_is_busy(fig1, tmp_path):
     objects = list(scene.objects)
     objects[index] = objects[index].model_copy(update={"position": tuple(moved["to"])})
     check_scene(scene.model_copy(update={"objects": objects}))  # a valid place
-    events = (tmp_path / "runs/scene-seed1/events.jsonl").read_text().splitlines()
+    events = (tmp_path / "runs/scene-seed0/events.jsonl").read_text().splitlines()
     searched = [json.loads(e) for e in events if '"object_searched"' in e]
     # the moved object was not searched before the move
     assert all(e["name"] != moved["plan_object"] or e["time_ms"] > moved["time_ms"]

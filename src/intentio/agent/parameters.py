@@ -296,6 +296,10 @@ class RelationParameters:
     # a broad preference for the axis and the preferred distance (log units for the latter) ...
     angular_sigma: float = 0.8
     radial_sigma: float = 1.0
+    # ... but next_to's ring stays narrow (the cones' old 0.45): a ring as broad as the window
+    # holds so many places at once that two peaks formed on opposite sides (a cylinder's
+    # transport went to their centroid, on the plate)
+    ring_radial_sigma: float = 0.45
     # ... within a window where the relation holds (the report's geometry with a margin):
     # logistic edges 1 cm inside one and two object widths and at 0.45 rad (26 deg) off the
     # axis. A placement moved aside by an object at the preferred place goes round it and

@@ -97,7 +97,8 @@ class SpatialRelation:
             return np.exp(-(distance**2) / (2 * p.spot_sigma**2))
         with np.errstate(divide="ignore"):
             log_ratio = np.log(distance / p.preferred_distance)
-        value = np.exp(-(log_ratio**2) / (2 * p.radial_sigma**2))
+        radial = p.radial_sigma if self.direction is not None else p.ring_radial_sigma
+        value = np.exp(-(log_ratio**2) / (2 * radial**2))
         value = value * _inside(distance, p.object_width + p.window_margin, p.window_softness)
         value = value * _inside(-distance, -2 * p.object_width + p.window_margin, p.window_softness)
         if self.direction is not None:
