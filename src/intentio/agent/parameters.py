@@ -296,10 +296,6 @@ class RelationParameters:
     # a broad preference for the axis and the preferred distance (log units for the latter) ...
     angular_sigma: float = 0.8
     radial_sigma: float = 1.0
-    # ... but next_to's ring stays narrow (the cones' old 0.45): a ring as broad as the window
-    # holds so many places at once that two peaks formed on opposite sides (a cylinder's
-    # transport went to their centroid, on the plate)
-    ring_radial_sigma: float = 0.45
     # ... within a window where the relation holds (the report's geometry with a margin):
     # logistic edges 1 cm inside one and two object widths and at 0.45 rad (26 deg) off the
     # axis. A placement moved aside by an object at the preferred place goes round it and
@@ -309,6 +305,10 @@ class RelationParameters:
     window_softness: float = 0.008
     window_angle: float = 0.45
     window_angle_softness: float = 0.04
+    # next_to's ring stays narrow (the cones' old 0.45): a ring as broad as the window
+    # holds so many places at once that two peaks formed on opposite sides (a cylinder's
+    # transport went to their centroid, on the plate)
+    ring_radial_sigma: float = 0.45
     # on_top_of: a spot at zero offset; 5 cm makes its overlap with a recalled reference peak
     # (radius ~5 cm) as strong as the cones' (equal transform peaks)
     spot_sigma: float = 0.05

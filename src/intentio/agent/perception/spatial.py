@@ -48,7 +48,8 @@ def _add_selective(b: Parts, name: str) -> None:
 
 
 def add_priority(b: Parts) -> None:
-    """Priority map, the seen trace and the IOR field with its trace (table plane)."""
+    """Priority map, the last view with its ``seen`` objects, the explore field and the IOR
+    field with its trace (table plane)."""
     p, table = b.p, b.table
     _add_selective(b, "priority")
     # the table as it looked when last in view (beyond the paper): a trace that follows the
