@@ -28,8 +28,9 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   object that was in view, attended or not; a place seen bare since is free).
 * **grasp yaw**: an orientation memory per object index (the same builder as the heights) is
   written with perception's attended orientation (the footprint axis of a long object) on the
-  match; the read-out of the target's row turns the gripper across that axis
-  (:meth:`Agent.grasp_yaw`); round objects write none and the gripper keeps its default yaw.
+  match; the target's row and the free space round the arm's target in the last view drive
+  the grasp network's yaw field (:mod:`.grasp`) while Grab reaches, Transport holds its peak;
+  :meth:`Agent.grasp_yaw` reads it out (no peak: the default yaw).
 * **anchors**: the relation network reads the anchor's place from index memory; an anchor not
   yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
   searched first, selected by the conceptual structure's ``NEED`` nodes (see concepts.py).
@@ -57,6 +58,7 @@ from intentio.dft import (
 from intentio.plans import Plan, action_concepts, object_concepts, vocabulary
 
 from .concepts import PREFIX, ConceptualStructure, build_conceptual_structure
+from .grasp import Grasp, build_grasp, yaw_of
 from .height_memory import (
     HeightMemory,
     build_feature_memory,
@@ -68,7 +70,6 @@ from .motor import Motor, build_motor
 from .motor.interface import BODY_SENSORS
 from .parameters import AgentParameters
 from .perception import Perception, build_perception, concept_to_hue
-from .perception.interface import orientation_of
 from .ports import InputPort, OutputPort, wire
 from .relations import Relations, build_relations, relation_selection
 from .scene_memory import SceneMemory, build_scene_memory, recall_on_table_grid
@@ -92,6 +93,7 @@ class AgentNetwork:
     orientations: HeightMemory
     relations: Relations
     motor: Motor
+    grasp: Grasp
     roles: str  # element: the action concept whose roles are both found
     vacancy: str  # sensor element: scene memory's bare-table evidence
     motor_sensors: dict[str, str]
@@ -119,6 +121,7 @@ def build_agent(
     )
     relations = build_relations(arch, grid, p.relations)
     motor = build_motor(arch, grid, n_o, p.motor)
+    grasp = build_grasp(arch, grid, n_axis, p.grasp, DEFAULT_YAW)
     roles = _add_roles(arch, p, n_o)
     vacancy = arch.add(ExternalInput("sensor.vacancy", grid.shape)).name
     sensors = {}
@@ -169,6 +172,15 @@ def build_agent(
     wire(arch, pe["match"], orientations.inputs["gate"])
     wire(arch, c["target"], orientations.inputs["read.target"])
 
+    # grasp yaw: the target's remembered axis and the free space round the arm's target
+    wire(arch, orientations.outputs["recall.target"], grasp.inputs["axis"],
+         recall_over_objects(n_o, n_axis))  # fmt: skip
+    wire(arch, motor.outputs["arm_target"], grasp.inputs["target"])
+    wire(arch, pe["last_view"], grasp.inputs["occupied"])
+    behaviours = motor.behaviours
+    wire(arch, OutputPort(behaviours["grab.reach"].intention), grasp.inputs["reaching"])
+    wire(arch, OutputPort(behaviours["transport"].intention), grasp.inputs["holding"])
+
     # conceptual structure -> motor: the task once both roles are found, the role indices
     wire(arch, OutputPort(roles), motor.inputs["task"])
     wire(arch, c["target"], motor.inputs["target_index"])
@@ -193,7 +205,7 @@ def build_agent(
         concepts.load_plan(plan)
     return AgentNetwork(
         arch, grid, p, concepts, perception, scene, memory, heights, orientations, relations,
-        motor, roles, vacancy, sensors,
+        motor, grasp, roles, vacancy, sensors,
     )  # fmt: skip
 
 
@@ -273,15 +285,13 @@ class Agent:
         self.timing = {"engine": 0.0, "render": 0.0, "encode": 0.0, "physics": 0.0}
 
     def grasp_yaw(self) -> float:
-        """The gripper yaw for the current target: its remembered footprint axis (the
-        orientation memory's row of the target role) turned by 90 deg, so the fingers close
-        across the object; the equivalent yaw (the gripper is symmetric) nearest the last
-        one. Without a remembered axis (a round object, or no target) the gripper takes its
-        default yaw again, as it takes its rest posture (a donut grasped with the yaw left from
-        a banana was put 3.8 cm off its plate, Figure 1 seed 0)."""
-        recall = self.arch[self.network.orientations.outputs["recall.target"].element].output
-        axis = orientation_of(np.max(recall, axis=0))
-        wanted = DEFAULT_YAW if axis is None else axis + math.pi / 2
+        """The gripper yaw: the grasp network's yaw peak (across a long target, the fingers
+        on bare table), as the equivalent yaw (the gripper is symmetric) nearest the last
+        one. Without a peak (no Transport) the gripper takes its default yaw again, as it
+        takes its rest posture (a donut grasped with the yaw left from a banana was put
+        3.8 cm off its plate, Figure 1 seed 0)."""
+        code = self.arch[self.network.grasp.outputs["yaw"].element].output
+        wanted = yaw_of(code, DEFAULT_YAW)
         self.yaw = min((wanted + k * math.pi for k in range(-2, 3)),
                        key=lambda y: abs(y - self.yaw))  # fmt: skip
         return self.yaw

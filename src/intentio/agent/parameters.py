@@ -867,6 +867,57 @@ class HeightMemoryParameters:
 
 
 @dataclass(frozen=True)
+class GraspParameters:
+    """The grasp orientation (:mod:`intentio.agent.grasp`): a yaw field over the gripper's
+    finger axis (0 .. 180 deg) that forms one peak while Grab reaches, where the open fingers
+    land on bare table round the arm's target, and holds it until Transport ends."""
+
+    yaw_samples: int = 18  # 10 deg per sample, as perception's orientation code
+    # the open fingers (the world's gripper): a pad's centre 5.5 + 0.6 cm from the grasp
+    # point, its footprint ~1.3 cm round it
+    finger_reach: float = 0.061
+    finger_sigma: float = 0.013
+    # the table as last seen (perception's last view: object 1.55, bare 0.55) into an
+    # input-driven occupancy field, times 4.8: object -5 + 7.4 > 0, bare -2.4
+    occupancy_gain: float = 4.8
+    # the grasp point: the arm target's peak (output ~1 over a disk of ~4.5 cm), blurred so
+    # it is highest at its centre, AND Grab's reach; a selective field with narrow excitation
+    # keeps a small peak at that centre (the disk itself would count objects 13 cm away)
+    target_blur: float = 0.02
+    target_gain: float = 6.0
+    reaching_gain: float = 3.0
+    target_excitation: float = 3.0
+    target_excitation_sigma: float = 1.0  # samples
+    target_global_inhibition: float = -0.3
+    input_tau: float = 20.0
+    # the occupied fraction under a finger's footprint, seen through the arm target's peak
+    # (~63 samples): a neighbour under one finger (fraction ~0.3) costs ~-6; the target's own
+    # footprint is the same at every yaw of a round object and so only shifts the field
+    clearance_gain: float = 10.0
+    target_samples: float = 12.0  # the grasp point's peak (a 4.5 cm arm-target disk)
+    # with nothing near the target the gripper keeps its start yaw (the fingers along x);
+    # a remembered footprint axis (a long object) turns it across, much stronger
+    default_amplitude: float = 1.0
+    default_sigma: float = 0.25  # rad
+    axis_gain: float = 4.0
+    axis_sigma: float = 1.0  # samples: the orientation code resampled onto the yaw axis
+    # yaw field: selective (one peak, cyclic over 180 deg). The target's peak (Grab reaching)
+    # and Transport's intention lift it to -5 + 6 (+1 at the start yaw): a peak forms where
+    # the fingers' cost (the target's own footprint ~-1.4, a neighbour under a finger ~-5)
+    # leaves the most; Transport alone (-2, -1 at the start yaw) forms none but holds one (its
+    # own excitation ~+2.8) through the Place; without Transport the peak decays (-1.2)
+    tau: float = 60.0
+    resting_level: float = -5.0
+    beta: float = 100.0
+    noise: float = 0.05
+    excitation: float = 6.0
+    excitation_sigma: float = 1.5  # samples
+    global_inhibition: float = -0.5
+    reach_boost: float = 4.0
+    hold_boost: float = 3.5
+
+
+@dataclass(frozen=True)
 class AgentParameters:
     """The whole agent: the sub-networks' parameter sets, the Euler step, the control period
     and the seed. One seed drives every noise source of the run (and nothing else)."""
@@ -898,6 +949,7 @@ class AgentParameters:
     orientations: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
     relations: RelationParameters = field(default_factory=RelationParameters)
     motor: MotorParameters = field(default_factory=MotorParameters)
+    grasp: GraspParameters = field(default_factory=GraspParameters)
     # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action
     roles_tau: float = 20.0
     roles_match_gain: float = 2.0
