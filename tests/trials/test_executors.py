@@ -67,6 +67,42 @@ def test_a_row_left_only_in_its_run_directory_is_adopted(fig1, tmp_path):
     assert (again.ran, again.skipped) == (0, 2) and len(again.rows) == 2
 
 
+def test_a_sweep_of_other_intentio_code_is_refused_unless_forced(fig1, tmp_path, monkeypatch):
+    """A sweep resumed after an upgrade or an edit of intentio would mix runs of two models."""
+    from intentio.trials import tasks
+
+    plan, scene = fig1
+    run_sweep(plan, scene, [0], out=tmp_path, options=OPTIONS, function=synthetic_row)
+    recorded = json.loads((tmp_path / "trials.json").read_text())["config"]["code"]
+    assert recorded == tasks.code_digest()
+    monkeypatch.setattr(tasks, "code_digest", lambda: "0" * 16)
+    monkeypatch.setattr("intentio.trials.sweep.code_digest", tasks.code_digest)
+    with pytest.raises(SweepMismatchError, match="intentio's code .* differ.*--force"):
+        run_sweep(plan, scene, [0], out=tmp_path, options=OPTIONS, function=synthetic_row)
+    fresh = run_sweep(plan, scene, [0], out=tmp_path, options=OPTIONS, force=True,
+                      function=synthetic_row)  # fmt: skip
+    assert (fresh.ran, fresh.skipped) == (1, 0)
+
+
+def test_the_code_digest_follows_intentios_files(tmp_path, monkeypatch):
+    import intentio
+    from intentio.trials import tasks
+
+    package = tmp_path / "intentio"
+    (package / "agent").mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    (package / "agent" / "parameters.py").write_text("gain = 1.0\n")
+    monkeypatch.setattr(intentio, "__file__", str(package / "__init__.py"))
+    tasks.code_digest.cache_clear()
+    try:
+        before = tasks.code_digest()
+        (package / "agent" / "parameters.py").write_text("gain = 1.5\n")
+        tasks.code_digest.cache_clear()
+        assert tasks.code_digest() != before
+    finally:
+        tasks.code_digest.cache_clear()
+
+
 def test_other_options_are_refused_unless_forced(fig1, tmp_path):
     plan, scene = fig1
     run_sweep(plan, scene, [0], out=tmp_path, options=OPTIONS, function=synthetic_row)

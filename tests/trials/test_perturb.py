@@ -1,5 +1,6 @@
 """--perturb in a real run: while the first action's Transport runs, the target of a later
-action that has not been searched yet is moved to a free valid place (slow: ~6 s simulated)."""
+action that has not been searched yet is moved to a free valid place (slow: ~10 s simulated;
+the first Grab starts after 4-8 s, whichever branch the seed takes first)."""
 
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ from intentio.world.scene import check_scene
 def test_perturb_moves_a_later_target_while_the_robot_is_busy(fig1, tmp_path):
     plan_path, scene_path = fig1
     plan, scene = load_plan(plan_path), load_scene(scene_path)
-    (task,) = plan_tasks(plan_path, scene_path, [0], 0, SweepOptions(max_time_s=6.0, perturb=True),
+    (task,) = plan_tasks(plan_path, scene_path, [0], 0, SweepOptions(max_time_s=10.0, perturb=True),
                          tmp_path, scene)  # fmt: skip
     row = run_one(task)
     assert row["status"] == "done", row["error"]

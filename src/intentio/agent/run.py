@@ -1,8 +1,8 @@
 """One closed-loop run of a plan in the world: :func:`run_plan` -> :class:`RunResult`.
 
 The loop only steps the :class:`~intentio.agent.agent.Agent` and observes: probes turn node
-crossings into events, a recorder keeps the concept arrays, DR, the priority map and the arm
-target, snapshots are taken after each match and at each Reach start. The run ends when the
+crossings into events, a recorder keeps the concept arrays, DR, the priority map, the arm
+target and the grasp yaw, snapshots are taken after each match and at each Reach start. The run ends when the
 plan's ``complete`` node has been on for ``settle_ms``, at ``max_time_s``, at a stall (no
 progress event for ``stall_ms`` of simulated time) or on Ctrl-C.
 """
@@ -136,7 +136,8 @@ def run_plan(
     probes = _probes(agent)
     recorded = [PREFIX + n for n in ("AC", "AT", "AR", "OC", "DR", "complete")]
     recorded += [net.perception.outputs["priority"].element,
-                 net.motor.outputs["arm_target"].element]  # fmt: skip
+                 net.motor.outputs["arm_target"].element,
+                 net.grasp.outputs["yaw"].element]  # fmt: skip
     recorder = Recorder(agent.arch, recorded, interval=100.0)
     snapshots: list[Snapshot] = []
     frames: list[np.ndarray] = []

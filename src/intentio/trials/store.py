@@ -60,9 +60,12 @@ class TrialStore:
             ) from None
         if old != config["options_hash"]:
             if not force:
-                differ = [k for k in ("plan", "scene", "max_time_s", "perturb", "jitter_cm")
-                          if data["config"].get(k) != config.get(k)]  # fmt: skip
-                what = ", ".join(differ) or "the plan or scene file's content"
+                keys = ("plan", "scene", "max_time_s", "perturb", "jitter_cm")
+                differ = [k for k in keys if data["config"].get(k) != config.get(k)]
+                what = ", ".join(differ)
+                if not what and data["config"].get("code") != config.get("code"):
+                    what = "intentio's code (an upgrade or an edit since)"
+                what = what or "the plan or scene file's content"
                 raise SweepMismatchError(
                     f"{store.out} holds a sweep with other options ({what} differ); use the "
                     "same options to resume it, another --out, or --force to start it afresh "

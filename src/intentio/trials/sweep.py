@@ -18,13 +18,14 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+from intentio import __version__
 from intentio.world.scene import load_scene
 
 from .executors import RunFunction, run_dask, run_local
 from .runner import run_one
 from .store import TrialStore
 from .summary import write_summary
-from .tasks import RunTask, SweepOptions, options_hash, plan_tasks
+from .tasks import RunTask, SweepOptions, code_digest, options_hash, plan_tasks
 
 # (the row just finished or None at the start, runs done, runs in all, failed runs among done)
 Progress = Callable[[dict | None, int, int, int], None]
@@ -51,6 +52,7 @@ def sweep_config(plan: Path, scene: Path, options: SweepOptions) -> dict:
     plan_text, scene_text = plan.read_text(encoding="utf-8"), scene.read_text(encoding="utf-8")
     return {
         "plan": str(plan), "scene": str(scene), **options.as_dict(),
+        "intentio": __version__, "code": code_digest(),
         "options_hash": options_hash(plan_text, scene_text, options),
     }  # fmt: skip
 

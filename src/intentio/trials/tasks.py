@@ -4,8 +4,8 @@ A task carries the plan and scene as *text*, so that a worker (a local process o
 on another machine) needs nothing but the task and a directory to write into. Its ``key`` is a
 hash of everything that decides the run's outcome (plan text, scene text, seed, max time,
 perturbation); :func:`options_hash` is the same for the sweep as a whole, without the seeds and
-layouts, so that a sweep can be extended with more seeds or layouts but not silently mixed
-with runs of other options.
+layouts but with intentio's own code (:func:`code_digest`), so that a sweep can be extended
+with more seeds or layouts but not silently mixed with runs of other options or other code.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import hashlib
 import json
 import math
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 from pathlib import Path
 
 from intentio.plans import Plan, parse_plan_text
@@ -73,9 +74,27 @@ def _digest(data: dict) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
 
+@lru_cache(maxsize=1)
+def code_digest() -> str:
+    """A hash of intentio's own files (sources and data) as installed: a sweep resumed with
+    other code (an upgrade, an edited parameter) would mix runs that are not comparable."""
+    import intentio
+
+    root = Path(intentio.__file__).parent
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*")):
+        if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc":
+            digest.update(path.relative_to(root).as_posix().encode("utf-8") + b"\0")
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
 def options_hash(plan_text: str, scene_text: str, options: SweepOptions) -> str:
-    """The hash a sweep's ``trials.json`` keeps: a resumed sweep must have the same."""
-    return _digest({"plan": plan_text, "scene": scene_text, **options.as_dict()})
+    """The hash a sweep's ``trials.json`` keeps: a resumed sweep must have the same (the
+    same plan, scene, options and intentio code)."""
+    return _digest(
+        {"plan": plan_text, "scene": scene_text, **options.as_dict(), "code": code_digest()}
+    )
 
 
 def run_key(plan_text: str, scene_text: str, seed: int, options: SweepOptions) -> str:
