@@ -5,10 +5,12 @@ axis; descending onto a target with a neighbour under one of them, a finger land
 neighbour and the grasp fails (layouts 4 and 7 of the trials: a cube placed 5 cm beside the
 next target). The sub-network (:func:`build_grasp`), on the agent's :class:`TableGrid`:
 
-``target`` (rows x cols, input-driven)
-    The arm's target (input ``target``: the motor's arm-target field) AND Grab's reach (input
-    ``reaching``, 0-D): a peak at the grasp point only while Grab reaches, so a Place's
-    target (beside other objects) does not turn the carried object.
+``target`` (rows x cols, selective: narrow excitation, global inhibition)
+    The arm's target (input ``target``: the motor's arm-target field, a disk of ~4.5 cm,
+    blurred so it is highest at its centre) AND Grab's reach (input ``reaching``, 0-D): a
+    small peak (~12 samples) at the grasp point only while Grab reaches, so a Place's target
+    (beside other objects) does not turn the carried object, and an object 13 cm away (as
+    far as the disk would reach) does not count.
 ``occupancy`` (rows x cols, input-driven)
     The objects on the table as last seen (input ``occupied``: perception's last view), the
     target's own footprint included: a long object's own ends rule out the yaws along it.
