@@ -2,9 +2,9 @@
 
 The loop only steps the :class:`~intentio.agent.agent.Agent` and observes: probes turn node
 crossings into events, a recorder keeps the concept arrays, DR, the priority map, the arm
-target and the grasp yaw, snapshots are taken after each match and at each Reach start. The run ends when the
-plan's ``complete`` node has been on for ``settle_ms``, at ``max_time_s``, at a stall (no
-progress event for ``stall_ms`` of simulated time) or on Ctrl-C.
+target and the grasp yaw, snapshots are taken after each match and at each Reach start. The
+run ends when the plan's ``complete`` node has been on for ``settle_ms``, at ``max_time_s``,
+at a stall (no progress event for ``stall_ms`` of simulated time) or on Ctrl-C.
 """
 
 from __future__ import annotations
