@@ -890,9 +890,10 @@ class GraspParameters:
     target_excitation_sigma: float = 1.0  # samples
     target_global_inhibition: float = -0.3
     input_tau: float = 20.0
-    # the occupied fraction under a finger's footprint, seen through the arm target's peak
-    # (~63 samples): a neighbour under one finger (fraction ~0.3) costs ~-6; the target's own
-    # footprint is the same at every yaw of a round object and so only shifts the field
+    # the occupied fraction under a finger's footprint, seen through the grasp point's peak
+    # (~12 samples): a neighbour under one finger (fraction ~0.6) costs ~-6; the target's own
+    # footprint (a cube ~0.04, a donut ~0.2) is the same at every yaw of a round object and
+    # so only shifts the field
     clearance_gain: float = 10.0
     target_samples: float = 12.0  # the grasp point's peak (a 4.5 cm arm-target disk)
     # with nothing near the target the gripper keeps its start yaw (the fingers along x);
@@ -902,10 +903,11 @@ class GraspParameters:
     axis_gain: float = 4.0
     axis_sigma: float = 1.0  # samples: the orientation code resampled onto the yaw axis
     # yaw field: selective (one peak, cyclic over 180 deg). The target's peak (Grab reaching)
-    # and Transport's intention lift it to -5 + 6 (+1 at the start yaw): a peak forms where
-    # the fingers' cost (the target's own footprint ~-1.4, a neighbour under a finger ~-5)
-    # leaves the most; Transport alone (-2, -1 at the start yaw) forms none but holds one (its
-    # own excitation ~+2.8) through the Place; without Transport the peak decays (-1.2)
+    # and Transport's intention lift it to -5 + 4 + 3.5 (+1 more at the start yaw): a peak
+    # forms where the fingers' cost (the target's own footprint -0.4 to -2, a neighbour under
+    # a finger ~-6) leaves the most; Transport alone (-1.5, -0.5 at the start yaw) forms none
+    # but holds one (its own excitation ~+2.8) through the Place; without Transport the peak
+    # decays (-1.2)
     tau: float = 60.0
     resting_level: float = -5.0
     beta: float = 100.0
