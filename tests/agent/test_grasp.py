@@ -4,6 +4,7 @@ table, across a long target, and holds it through the Place (scripted inputs).""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -44,27 +45,46 @@ class Rig:
         self.arch = Architecture(dt=5.0, seed=seed)
         self.grasp = build_grasp(self.arch, GRID, 18, GraspParameters())
         self.inputs = {}
-        shapes = {"target": GRID.shape, "occupied": GRID.shape, "axis": (18,)}
-        for name in ("target", "occupied", "axis", "reaching", "holding"):
+        table, code = GRID.shape, (18,)
+        shapes = {"target": table, "occupied": table, "place": table, "axis": code}
+        shapes.update({"long": code, "keep_axis": code, "place_recall": code})
+        for name in self.grasp.inputs:
             source = self.arch.add(ExternalInput("script." + name, shapes.get(name, ())))
             wire(self.arch, OutputPort(source.name), self.grasp.inputs[name])
             self.inputs[name] = source
         self.view(footprints)
         self.inputs["target"].value = arm_target(*TARGET)
         if axis is not None:
-            code = np.zeros(18)
-            code[round(axis / math.pi * 18) % 18] = 1.0
-            self.inputs["axis"].value = code
+            self.inputs["axis"].value = axis_code(axis)
+
+    def remember_axis(self, axis: float) -> None:
+        """The target's remembered footprint axis (orientation memory's recall)."""
+        for name in ("axis", "long", "keep_axis"):
+            self.inputs[name].value = axis_code(axis)
 
     def view(self, footprints) -> None:
         occupied = np.clip(sum(footprints, np.zeros(GRID.shape)), 0.0, 1.0)
         self.inputs["occupied"].value = BARE + (OBJECT - BARE) * occupied
 
-    def run(self, ms: float, reaching: float, holding: float) -> float | None:
+    def run(self, ms: float, reaching: float, holding: float, placing: float = 0.0) -> float | None:
         self.inputs["reaching"].value = reaching
         self.inputs["holding"].value = holding
+        self.inputs["placing"].value = placing
         self.arch.run(duration=ms)
         return yaw_of(self.arch[self.grasp.outputs["yaw"].element].output, math.nan)
+
+    def place_axis(self) -> float:
+        """The place axis field's peak (rad), NaN without one."""
+        return yaw_of(self.arch[self.grasp.outputs["place_axis"].element].output, math.nan)
+
+
+def axis_code(axis: float, width: int = 1) -> np.ndarray:
+    """The orientation code of an axis: ``width`` samples of 1 round its sample."""
+    code = np.zeros(18)
+    centre = round(axis / math.pi * 18)
+    for k in range(centre - (width - 1) // 2, centre + width // 2 + 1):
+        code[k % 18] = 1.0
+    return code
 
 
 def axis_distance(a: float, b: float) -> float:
@@ -133,3 +153,147 @@ def test_transport_holds_the_yaw_through_the_place_and_lets_it_go_after():
 def test_transport_alone_forms_no_yaw_peak_before_grab_reaches():
     rig = Rig([square(*TARGET), square(TARGET[0] + 0.055, TARGET[1])])
     assert math.isnan(rig.run(1000, reaching=0, holding=1))
+
+
+# --- the place axis of a long carried object -------------------------------------------------
+
+PLACE = (0.1, -0.12)
+BANANA_TIP = 0.084  # the world's banana: its tips 8.4 cm from its centre
+
+
+def relation_place(x: float, y: float, radius: float = 0.03) -> np.ndarray:
+    """The relation network's location peak (a disk)."""
+    return (np.hypot(X - x, Y - y) <= radius).astype(float)
+
+
+def tip_clearance(axis: float, neighbour: tuple[float, float]) -> float:
+    """Smallest distance (m) from the carried banana's tips, put at PLACE along ``axis``, to
+    the edge of a square neighbour."""
+    gaps = []
+    for side in (1.0, -1.0):
+        tx = PLACE[0] + side * BANANA_TIP * math.cos(axis)
+        ty = PLACE[1] + side * BANANA_TIP * math.sin(axis)
+        gx = max(abs(tx - neighbour[0]) - CUBE_HALF, 0.0)
+        gy = max(abs(ty - neighbour[1]) - CUBE_HALF, 0.0)
+        gaps.append(math.hypot(gx, gy))
+    return min(gaps)
+
+
+def choose_place_axis(rig: Rig, ms: float = 150.0) -> float:
+    """The relation's place peak for ``ms`` (as long as its CoS writes the memory)."""
+    rig.inputs["place"].value = relation_place(*PLACE)
+    rig.run(ms, reaching=0, holding=0)
+    return rig.place_axis()
+
+
+@pytest.mark.parametrize("axis_deg", [0, 50, 130])
+def test_a_long_target_keeps_its_axis_where_its_body_fits(axis_deg):
+    axis = math.radians(axis_deg)
+    rig = Rig([square(*TARGET)])
+    rig.remember_axis(axis)
+    chosen = choose_place_axis(rig)
+    assert not math.isnan(chosen), "no place axis formed"
+    assert axis_distance(chosen, axis) < math.radians(15), math.degrees(chosen)
+
+
+@pytest.mark.parametrize("axis_deg", [0, 50, 130])
+def test_a_neighbour_under_the_carried_body_turns_the_place_axis(axis_deg):
+    """A cube 7 cm from the place along the target's axis: kept, a tip would lie on it; the
+    place axis chosen within the 150 ms of the relation's CoS keeps both tips >= 1 cm off."""
+    axis = math.radians(axis_deg)
+    cube = (PLACE[0] + 0.07 * math.cos(axis), PLACE[1] + 0.07 * math.sin(axis))
+    rig = Rig([square(*TARGET), square(*cube)])
+    rig.remember_axis(axis)
+    chosen = choose_place_axis(rig)
+    assert tip_clearance(axis, cube) == 0.0  # keeping the axis would fail
+    assert not math.isnan(chosen), "no place axis formed"
+    assert tip_clearance(chosen, cube) >= 0.01, math.degrees(chosen)
+
+
+def test_a_round_target_gets_no_place_axis():
+    rig = Rig([square(*TARGET), square(PLACE[0] + 0.07, PLACE[1])])
+    assert math.isnan(choose_place_axis(rig, ms=500))
+
+
+def test_no_place_axis_without_the_relation_place():
+    rig = Rig([square(*TARGET)])
+    rig.remember_axis(0.3)
+    rig.run(500, reaching=0, holding=0)
+    assert math.isnan(rig.place_axis())
+
+
+@pytest.mark.parametrize("width", [1, 3])
+def test_the_place_turns_the_fingers_across_the_remembered_place_axis(width):
+    """Grasped across a banana at 20 deg; the place's remembered axis 100 deg (1 or 3 samples
+    of the memory): the Place turns the fingers across it (~10 deg), Transport's end lets it
+    go; without a remembered place axis the grasp yaw is kept."""
+    axis, place_axis = math.radians(20), math.radians(100)
+    rig = Rig([ellipse(*TARGET, axis, 0.065, 0.018)])
+    rig.remember_axis(axis)
+    grasped = rig.run(1000, reaching=1, holding=1)
+    assert axis_distance(grasped, axis + math.pi / 2) < math.radians(15)
+    kept = rig.run(1000, reaching=0, holding=1, placing=1)
+    assert axis_distance(kept, grasped) < math.radians(10)
+    rig.inputs["place_recall"].value = axis_code(place_axis, width)
+    turned = rig.run(1000, reaching=0, holding=1, placing=1)
+    assert axis_distance(turned, place_axis + math.pi / 2) < math.radians(15), math.degrees(turned)
+    assert math.isnan(rig.run(1000, reaching=0, holding=0, placing=0))
+
+
+def test_no_turn_before_the_place():
+    """The place's axis is remembered from the relation's CoS on; during Grab it must not
+    turn the fingers off the target's axis."""
+    axis = math.radians(20)
+    rig = Rig([ellipse(*TARGET, axis, 0.065, 0.018)])
+    rig.remember_axis(axis)
+    rig.inputs["place_recall"].value = axis_code(math.radians(100))
+    grasped = rig.run(1000, reaching=1, holding=1)
+    assert axis_distance(grasped, axis + math.pi / 2) < math.radians(15)
+
+
+def test_in_a_crowded_place_the_least_covered_axis_still_forms():
+    """Layout 9 of the trials: the place 7 cm beside a cube along the banana's axis (20 deg)
+    and 13.5 cm from a plate (radius 8 cm) the other way: every axis covers something, the
+    least covered still forms and keeps both tips >= 1 cm off the cube."""
+    axis = math.radians(20)
+    cube = (PLACE[0] - 0.07 * math.cos(axis), PLACE[1] - 0.07 * math.sin(axis))
+    plate_dir = math.radians(105)
+    plate = (PLACE[0] + 0.135 * math.cos(plate_dir), PLACE[1] + 0.135 * math.sin(plate_dir))
+    plate_disc = (np.hypot(X - plate[0], Y - plate[1]) <= 0.08).astype(float)
+    rig = Rig([square(*TARGET), square(*cube), plate_disc])
+    rig.remember_axis(axis)
+    chosen = choose_place_axis(rig)
+    assert tip_clearance(axis, cube) == 0.0
+    assert not math.isnan(chosen), "no place axis formed"
+    assert tip_clearance(chosen, cube) >= 0.01, math.degrees(chosen)
+
+
+def test_the_recorded_place_of_layout_9_turns_the_banana_off_the_green_cube():
+    """Recorded from the closed loop (layout 9 of the trials, the relation's CoS of A4): the
+    last view and the relation's location peak 8.6 cm from the green cube along the banana's
+    remembered axis (10-30 deg); kept, the banana rolled off the cube and the table (the
+    curved body reaches further than its tips' chord). Every axis covers something there;
+    the place axis still forms and keeps both tips >= 4 cm off the cube."""
+    recorded = np.load(Path(__file__).parent.parent / "data" / "layout09_place.npz")
+    green_cube, axis = (0.109, -0.192), math.radians(20)
+    rig = Rig([])
+    rig.inputs["occupied"].value = recorded["last_view"].astype(float)
+    rig.remember_axis(axis)
+    rig.inputs["long"].value = rig.inputs["keep_axis"].value = axis_code(axis, 3)
+    rig.inputs["place"].value = recorded["location"].astype(float)
+    rig.run(150, reaching=0, holding=0)
+    chosen = rig.place_axis()
+    place = GRID.centroid(recorded["location"].astype(float))
+    assert not math.isnan(chosen), "no place axis formed"
+
+    def clearance(a: float) -> float:
+        tips = [(place[0] + s * BANANA_TIP * math.cos(a), place[1] + s * BANANA_TIP * math.sin(a))
+                for s in (1.0, -1.0)]  # fmt: skip
+        return min(
+            math.hypot(max(abs(t[0] - green_cube[0]) - CUBE_HALF, 0.0),
+                       max(abs(t[1] - green_cube[1]) - CUBE_HALF, 0.0))
+            for t in tips
+        )  # fmt: skip
+
+    assert clearance(axis) < 0.02  # kept: a tip 1.6 cm from the cube (the banana is curved)
+    assert clearance(chosen) >= 0.04, math.degrees(chosen)

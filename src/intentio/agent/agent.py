@@ -30,7 +30,10 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   written with perception's attended orientation (the footprint axis of a long object) on the
   match; the target's row and the free space round the arm's target in the last view drive
   the grasp network's yaw field (:mod:`.grasp`) while Grab reaches, Transport holds its peak;
-  :meth:`Agent.grasp_yaw` reads it out (no peak: the default yaw).
+  :meth:`Agent.grasp_yaw` reads it out (no peak: the default yaw). A long target's place
+  axis (where its body clears the neighbours at the relation's place) is written into the
+  same memory at the relational object's index by the relation's CoS; read at the
+  reference, it turns the yaw field during the Place.
 * **anchors**: the relation network reads the anchor's place from index memory; an anchor not
   yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
   searched first, selected by the conceptual structure's ``NEED`` nodes (see concepts.py).
@@ -117,8 +120,9 @@ def build_agent(
     heights = build_height_memory(arch, n_o, p.perception, p.motor.arm, p.heights)
     n_axis = p.perception.orientation_samples
     orientations = build_feature_memory(
-        arch, n_o, np.eye(n_axis), p.orientations, "orientations.", "orientation", ("target",)
-    )
+        arch, n_o, np.eye(n_axis), p.orientations, "orientations.", "orientation",
+        ("target", "reference"),
+    )  # fmt: skip
     relations = build_relations(arch, grid, p.relations)
     motor = build_motor(arch, grid, n_o, p.motor)
     grasp = build_grasp(arch, grid, n_axis, p.grasp, DEFAULT_YAW)
@@ -171,6 +175,7 @@ def build_agent(
     wire(arch, pe["attended_orientation"], orientations.inputs["orientation"])
     wire(arch, pe["match"], orientations.inputs["gate"])
     wire(arch, c["target"], orientations.inputs["read.target"])
+    wire(arch, c["reference"], orientations.inputs["read.reference"])
 
     # grasp yaw: the target's remembered axis and the free space round the arm's target
     wire(arch, orientations.outputs["recall.target"], grasp.inputs["axis"],
@@ -180,6 +185,17 @@ def build_agent(
     behaviours = motor.behaviours
     wire(arch, OutputPort(behaviours["grab.reach"].intention), grasp.inputs["reaching"])
     wire(arch, OutputPort(behaviours["transport"].intention), grasp.inputs["holding"])
+    # a long target's place axis: chosen with the relation's place, remembered at its index
+    # (the relation's CoS writes it as it writes the place), turned to during the Place
+    for port in ("long", "keep_axis"):
+        wire(arch, orientations.outputs["recall.target"], grasp.inputs[port],
+             recall_over_objects(n_o, n_axis))  # fmt: skip
+    wire(arch, relations.outputs["location"], grasp.inputs["place"])
+    wire(arch, grasp.outputs["place_axis"], orientations.inputs["orientation"])
+    wire(arch, relations.outputs["cos"], orientations.inputs["gate"])
+    wire(arch, orientations.outputs["recall.reference"], grasp.inputs["place_recall"],
+         recall_over_objects(n_o, n_axis))  # fmt: skip
+    wire(arch, OutputPort(behaviours["place"].intention), grasp.inputs["placing"])
 
     # conceptual structure -> motor: the task once both roles are found, the role indices
     wire(arch, OutputPort(roles), motor.inputs["task"])

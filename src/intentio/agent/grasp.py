@@ -23,6 +23,26 @@ next target). The sub-network (:func:`build_grasp`), on the agent's :class:`Tabl
     bare table; Transport's intention (input ``holding``, 0-D) alone holds that peak through
     the Place, so the carried object keeps its yaw, and lets it decay after.
 
+A long carried object (a banana) is put down along the axis its body fits at the place, not
+the axis it was picked up at (layouts 9, 16 and 19 of the trials: a banana put with an end
+over a neighbour rolled or slid off it):
+
+``place`` (rows x cols, selective, as ``target``)
+    The relation's place while it is chosen (input ``place``: the relation network's location
+    peak) AND a long target (input ``long``: the target's remembered axis): a small peak at the
+    place's centre.
+``place_axis`` (axis samples over 0 .. 180 deg, cyclic, selective)
+    The last view re-centred on that peak and summed under the carried body of each axis (a
+    bar ``body_reach`` to either side) inhibits; the target's own axis (input ``long``)
+    excites weakly, so the object keeps its axis where that fits. Output ``place_axis``: to be
+    written into the orientation memory at the relational object's index (gate: the relation's
+    CoS), the place's remembered axis.
+``turn`` (axis samples, input-driven)
+    That remembered axis (input ``place_recall``: the orientation memory read at the
+    reference) AND Place's intention (input ``placing``): it resets the yaw field (uniform
+    inhibition) and excites the fingers across the place's axis, so the wrist turns the
+    carried object on its way. No remembered place axis (a round object, a plate): no turn.
+
 The read-out (:func:`yaw_of`) is the circular mean of the peak; no peak: the start yaw.
 """
 
@@ -86,6 +106,29 @@ def finger_weights(grid: TableGrid, p: GraspParameters) -> np.ndarray:
     return weights
 
 
+def body_weights(grid: TableGrid, axis_samples: int, p: GraspParameters) -> np.ndarray:
+    """(axis samples, rows * cols): for each axis, the carried body's footprint beyond its
+    middle: Gaussians of ``body_sigma`` every centimetre from ``body_reach[0]`` to
+    ``body_reach[1]`` to either side along the axis, each side summing to 1, as offsets on the
+    re-centred table (as :func:`finger_weights`)."""
+    rows, cols = np.indices(grid.shape)
+    centre = [(n - 1) - n // 2 for n in grid.shape]
+    dx = (rows - centre[0]) * grid.resolution
+    dy = (cols - centre[1]) * grid.resolution
+    inner, outer = p.body_reach
+    reaches = np.arange(inner, outer + 1e-9, 0.01)
+    weights = np.zeros((axis_samples, rows.size))
+    for i in range(axis_samples):
+        axis = i * math.pi / axis_samples
+        for side in (1.0, -1.0):
+            body = np.zeros(grid.shape)
+            for reach in reaches:
+                ux, uy = side * reach * math.cos(axis), side * reach * math.sin(axis)
+                body += np.exp(-0.5 * ((dx - ux) ** 2 + (dy - uy) ** 2) / p.body_sigma**2)
+            weights[i] += (body / body.sum()).reshape(-1)
+    return weights
+
+
 def axis_to_yaw(axis_samples: int, p: GraspParameters) -> np.ndarray:
     """(yaw samples, axis samples): a footprint axis turned by 90 deg (fingers closing across
     the object), as a Gaussian of ``axis_sigma`` yaw samples in circular distance."""
@@ -114,31 +157,59 @@ def build_grasp(
     p = params or GraspParameters()
     sigmoid = AbsSigmoid(beta=p.beta)
     target, occupancy, yaw = prefix + "target", prefix + "occupancy", prefix + "yaw"
+    place, place_axis, turn = prefix + "place", prefix + "place_axis", prefix + "turn"
     arch.add(
         NeuralField(
             occupancy, sizes=grid.shape, tau=p.input_tau, resting_level=p.resting_level,
             sigmoid=sigmoid, input_noise_gain=0.0,
         )
     )  # fmt: skip
-    arch.add(
-        NeuralField(
-            target,
-            sizes=grid.shape,
-            tau=p.input_tau,
-            resting_level=p.resting_level,
-            sigmoid=sigmoid,
-            lateral_kernels=[
-                GaussKernel(p.target_excitation, sigmas=(p.target_excitation_sigma,) * 2)
-            ],
-            global_inhibition=p.target_global_inhibition,
-            input_noise_gain=p.noise,
+    for point in (target, place):
+        arch.add(
+            NeuralField(
+                point,
+                sizes=grid.shape,
+                tau=p.input_tau,
+                resting_level=p.resting_level,
+                sigmoid=sigmoid,
+                lateral_kernels=[
+                    GaussKernel(p.target_excitation, sigmas=(p.target_excitation_sigma,) * 2)
+                ],
+                global_inhibition=p.target_global_inhibition,
+                input_noise_gain=p.noise,
+            )
         )
-    )
     arch.add(
         NeuralField(
             yaw,
             sizes=(p.yaw_samples,),
             tau=p.tau,
+            resting_level=p.resting_level,
+            sigmoid=sigmoid,
+            lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,))],
+            global_inhibition=p.global_inhibition,
+            input_noise_gain=p.noise,
+            border="cyclic",
+        )
+    )
+    arch.add(
+        NeuralField(
+            place_axis,
+            sizes=(axis_samples,),
+            tau=p.place_axis_tau,
+            resting_level=p.resting_level,
+            sigmoid=sigmoid,
+            lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,))],
+            global_inhibition=p.place_axis_global_inhibition,
+            input_noise_gain=p.noise,
+            border="cyclic",
+        )
+    )
+    arch.add(  # selective: one peak of its own width whatever the recalled width
+        NeuralField(
+            turn,
+            sizes=(axis_samples,),
+            tau=p.input_tau,
             resting_level=p.resting_level,
             sigmoid=sigmoid,
             lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,))],
@@ -160,18 +231,33 @@ def build_grasp(
         target, yaw, Projection((None, None), (), "max"), Projection((), (p.yaw_samples,)),
         StaticGain(p.reach_boost),
     )  # fmt: skip
+    body = body_weights(grid, axis_samples, p) / p.place_samples
+    arch.connect(
+        occupancy,
+        place_axis,
+        FieldConvolution(place, flip=True),
+        WeightMatrix(body, (axis_samples,)),
+        StaticGain(-p.body_clearance_gain),
+    )
+    arch.connect(
+        place, place_axis, Projection((None, None), (), "max"), Projection((), (axis_samples,)),
+        StaticGain(p.place_boost),
+    )  # fmt: skip
+    turned = axis_to_yaw(axis_samples, p)
+    arch.connect(turn, yaw, WeightMatrix(turned), StaticGain(p.turn_gain))
+    arch.connect(
+        turn, yaw, Projection((None,), (), "max"), Projection((), (p.yaw_samples,)),
+        StaticGain(-p.turn_reset),
+    )  # fmt: skip
     default = arch.add(ExternalInput(prefix + "default", (p.yaw_samples,)))
     default.value = default_preference(p, default_yaw)
     arch.connect(default, yaw)
+    point_input = (  # a disk-like peak, blurred so it is highest at its centre
+        Convolution(GaussKernel(1.0, sigmas=(p.target_blur / grid.resolution,) * 2)),
+        StaticGain(p.target_gain),
+    )
     inputs = {
-        "target": InputPort(
-            target,
-            couplings=(
-                Convolution(GaussKernel(1.0, sigmas=(p.target_blur / grid.resolution,) * 2)),
-                StaticGain(p.target_gain),
-            ),
-            shape=grid.shape,
-        ),
+        "target": InputPort(target, couplings=point_input, shape=grid.shape),
         "occupied": InputPort(
             occupancy, couplings=(StaticGain(p.occupancy_gain),), shape=grid.shape
         ),
@@ -188,8 +274,32 @@ def build_grasp(
         "holding": InputPort(
             yaw, couplings=(Projection((), (p.yaw_samples,)), StaticGain(p.hold_boost)), shape=()
         ),
+        "place": InputPort(place, couplings=point_input, shape=grid.shape),
+        "long": InputPort(
+            place,
+            couplings=(
+                Projection((None,), (), "max"),
+                Projection((), grid.shape),
+                StaticGain(p.long_gain),
+            ),
+            shape=(axis_samples,),
+        ),
+        "keep_axis": InputPort(
+            place_axis, couplings=(StaticGain(p.keep_axis_gain),), shape=(axis_samples,)
+        ),
+        "place_recall": InputPort(
+            turn, couplings=(StaticGain(p.turn_input_gain),), shape=(axis_samples,)
+        ),
+        "placing": InputPort(
+            turn,
+            couplings=(Projection((), (axis_samples,)), StaticGain(p.turn_input_gain)),
+            shape=(),
+        ),
     }
-    outputs = {"yaw": OutputPort(yaw, shape=(p.yaw_samples,))}
+    outputs = {
+        "yaw": OutputPort(yaw, shape=(p.yaw_samples,)),
+        "place_axis": OutputPort(place_axis, shape=(axis_samples,)),
+    }
     return Grasp(prefix, p.yaw_samples, inputs, outputs)
 
 

@@ -917,6 +917,31 @@ class GraspParameters:
     global_inhibition: float = -0.5
     reach_boost: float = 4.0
     hold_boost: float = 3.5
+    # the place axis of a long carried object (the banana's tips 8.4 cm from its centre, its
+    # middle ~1.5 cm wide): the body beyond 3 cm from the middle, to either side
+    body_reach: tuple[float, float] = (0.03, 0.08)
+    body_sigma: float = 0.012
+    # the place: the relation's location peak AND the target's remembered axis (output ~1):
+    # -5 + 6 (blurred place centre) + 3 > 0 only with both
+    long_gain: float = 3.0
+    place_samples: float = 6.0  # the place's peak (the relation's location peak, measured)
+    # place axis field: -5 + 9 (the place's peak) + 1.5 at the target's own axis; a
+    # neighbour under one end (an occupied fraction ~0.5 of a side) costs ~-5; in a crowded
+    # place every axis costs something (layout 9: -3 at the best, -7 along the target's), so
+    # the boost is high and the global inhibition strong (on bare table only the target's own
+    # axis forms); fast enough to form while the relation's CoS writes it (~100 ms)
+    place_boost: float = 9.0
+    keep_axis_gain: float = 1.5
+    body_clearance_gain: float = 10.0
+    place_axis_tau: float = 20.0
+    place_axis_global_inhibition: float = -1.5
+    # the turn at the Place: the place's remembered axis AND Place's intention (-5 + 3 + 3, a
+    # selective field); its peak inhibits every yaw by turn_reset (the held peak, -5 + 3.5 +
+    # 4 (the target's axis) + ~2.8 (its own excitation), falls below 0) and excites the
+    # fingers across the place's axis by turn_gain per sample (one sample: -5 + 3.5 + 10 - 7)
+    turn_input_gain: float = 3.0
+    turn_gain: float = 10.0
+    turn_reset: float = 7.0
 
 
 @dataclass(frozen=True)
