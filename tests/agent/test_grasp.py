@@ -297,3 +297,28 @@ def test_the_recorded_place_of_layout_9_turns_the_banana_off_the_green_cube():
 
     assert clearance(axis) < 0.02  # kept: a tip 1.6 cm from the cube (the banana is curved)
     assert clearance(chosen) >= 0.04, math.degrees(chosen)
+
+
+def test_the_recorded_grasp_of_layout_19_forms_a_yaw_off_the_banana():
+    """Recorded from the closed loop (layout 19 of the trials, A1's Grab of the blue donut
+    with the banana put 1.7 cm beside it): every yaw costs something; a yaw peak still forms
+    and both open pads land on bare table (at the start yaw one lands on the banana)."""
+    recorded = np.load(Path(__file__).parent.parent / "data" / "layout19_grasp.npz")
+    view = recorded["last_view"].astype(float)
+    rig = Rig([])
+    rig.inputs["occupied"].value = view
+    rig.inputs["target"].value = recorded["arm_target"].astype(float)
+    yaw = rig.run(700, reaching=1, holding=1)
+    centre = GRID.centroid(recorded["arm_target"].astype(float))
+
+    def pads_on_objects(a: float) -> int:
+        reach = GraspParameters().finger_reach
+        count = 0
+        for side in (1.0, -1.0):
+            px, py = centre[0] + side * reach * math.cos(a), centre[1] + side * reach * math.sin(a)
+            count += int((view[np.hypot(X - px, Y - py) <= 0.01] > 1.0).any())
+        return count
+
+    assert pads_on_objects(0.0) >= 1
+    assert not math.isnan(yaw), "no yaw peak formed"
+    assert pads_on_objects(yaw) == 0, math.degrees(yaw)

@@ -903,11 +903,13 @@ class GraspParameters:
     axis_gain: float = 4.0
     axis_sigma: float = 1.0  # samples: the orientation code resampled onto the yaw axis
     # yaw field: selective (one peak, cyclic over 180 deg). The target's peak (Grab reaching)
-    # and Transport's intention lift it to -5 + 4 + 3.5 (+1 more at the start yaw): a peak
+    # and Transport's intention lift it to -5 + 5 + 3.5 (+1 more at the start yaw): a peak
     # forms where the fingers' cost (the target's own footprint -0.4 to -2, a neighbour under
-    # a finger ~-6) leaves the most; Transport alone (-1.5, -0.5 at the start yaw) forms none
-    # but holds one (its own excitation ~+2.8) through the Place; without Transport the peak
-    # decays (-1.2)
+    # a finger ~-6) leaves the most, also beside a banana where every yaw costs ~-3 (with
+    # +4 none formed, the gripper took its start yaw and put a finger on the banana: layout
+    # 19 of the trials, recorded in tests/data/layout19_grasp.npz); Transport alone (-1.5,
+    # -0.5 at the start yaw) forms none but holds one (its own excitation ~+2.8) through the
+    # Place; without Transport the peak decays (-1.2)
     tau: float = 60.0
     resting_level: float = -5.0
     beta: float = 100.0
@@ -915,7 +917,7 @@ class GraspParameters:
     excitation: float = 6.0
     excitation_sigma: float = 1.5  # samples
     global_inhibition: float = -0.5
-    reach_boost: float = 4.0
+    reach_boost: float = 5.0
     hold_boost: float = 3.5
     # the place axis of a long carried object (the banana's tips 8.4 cm from its centre, its
     # middle ~1.5 cm wide): the body beyond 3 cm from the middle, to either side
