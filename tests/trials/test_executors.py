@@ -147,9 +147,11 @@ def test_an_interrupted_sweep_keeps_every_finished_row(fig1, tmp_path):
     assert rest.skipped >= 2 and len(rest.rows) == 4
 
 
-def test_a_terminated_sweep_stops_its_workers_and_keeps_its_files(fig1, tmp_path):
+@pytest.mark.parametrize("signals", [1, 2], ids=["once", "twice"])
+def test_a_terminated_sweep_stops_its_workers_and_keeps_its_files(fig1, tmp_path, signals):
     # SIGTERM to the sweep's process (a scheduler's kill, `kill PID`): it ends as after
-    # Ctrl-C, writes trials.json and summary.md, and leaves no worker running its run
+    # Ctrl-C, writes trials.json and summary.md, and leaves no worker running its run; a
+    # second SIGTERM during the workers' grace ends the grace, it does not abandon them
     import os
     import signal
     import subprocess
@@ -175,6 +177,9 @@ def test_a_terminated_sweep_stops_its_workers_and_keeps_its_files(fig1, tmp_path
     assert all(f.is_file() for f in pid_files), "the workers never started their runs"
     workers = [int(f.read_text()) for f in pid_files]
     sweep.send_signal(signal.SIGTERM)
+    if signals == 2:
+        time.sleep(1.0)
+        sweep.send_signal(signal.SIGTERM)
     assert sweep.wait(timeout=60) == 3  # interrupted, not killed
     time.sleep(0.5)
     for pid in workers:

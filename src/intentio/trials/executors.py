@@ -93,14 +93,20 @@ def run_local(
 
 
 def _stop(processes: list, grace: float = STOP_GRACE_S) -> None:
-    """Let ``processes`` end within ``grace`` seconds in all, then terminate the rest."""
+    """Let ``processes`` end within ``grace`` seconds in all, then terminate the rest. A second
+    Ctrl-C or SIGTERM during the grace ends it at once: it must not leave the workers running
+    (it did: a sweep killed twice kept both workers busy with runs nobody collected)."""
     end = time.monotonic() + grace
-    for process in processes:
-        process.join(max(0.0, end - time.monotonic()))
-    for process in processes:
-        if process.is_alive():
-            process.terminate()
-            process.join(5.0)
+    try:
+        for process in processes:
+            process.join(max(0.0, end - time.monotonic()))
+    except KeyboardInterrupt:
+        pass  # the first interrupt is already on its way out; no more grace
+    finally:
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+                process.join(5.0)
 
 
 def run_dask(
