@@ -92,17 +92,25 @@ def axis_distance(a: float, b: float) -> float:
     return abs((a - b + math.pi / 2) % math.pi - math.pi / 2)
 
 
-def pad_clearance(yaw: float, neighbour: tuple[float, float], half: float = CUBE_HALF) -> float:
-    """Smallest distance (m) from an open finger pad's centre to a square neighbour."""
-    reach = GraspParameters().finger_reach
+def ends_clearance(
+    centre: tuple[float, float], reach: float, angle: float, square_at: tuple[float, float]
+) -> float:
+    """Smallest distance (m) from the two points ``reach`` to either side of ``centre`` along
+    ``angle`` (open finger pads, a banana's tips) to the edge of a cube standing at
+    ``square_at``."""
     gaps = []
     for side in (1.0, -1.0):
-        px = TARGET[0] + side * reach * math.cos(yaw)
-        py = TARGET[1] + side * reach * math.sin(yaw)
-        dx = max(abs(px - neighbour[0]) - half, 0.0)
-        dy = max(abs(py - neighbour[1]) - half, 0.0)
+        px = centre[0] + side * reach * math.cos(angle)
+        py = centre[1] + side * reach * math.sin(angle)
+        dx = max(abs(px - square_at[0]) - CUBE_HALF, 0.0)
+        dy = max(abs(py - square_at[1]) - CUBE_HALF, 0.0)
         gaps.append(math.hypot(dx, dy))
     return min(gaps)
+
+
+def pad_clearance(yaw: float, neighbour: tuple[float, float]) -> float:
+    """Smallest distance (m) from an open finger pad's centre to a cube beside the target."""
+    return ends_clearance(TARGET, GraspParameters().finger_reach, yaw, neighbour)
 
 
 def test_with_nothing_near_a_round_target_the_fingers_keep_the_start_yaw():
@@ -168,15 +176,8 @@ def relation_place(x: float, y: float, radius: float = 0.03) -> np.ndarray:
 
 def tip_clearance(axis: float, neighbour: tuple[float, float]) -> float:
     """Smallest distance (m) from the carried banana's tips, put at PLACE along ``axis``, to
-    the edge of a square neighbour."""
-    gaps = []
-    for side in (1.0, -1.0):
-        tx = PLACE[0] + side * BANANA_TIP * math.cos(axis)
-        ty = PLACE[1] + side * BANANA_TIP * math.sin(axis)
-        gx = max(abs(tx - neighbour[0]) - CUBE_HALF, 0.0)
-        gy = max(abs(ty - neighbour[1]) - CUBE_HALF, 0.0)
-        gaps.append(math.hypot(gx, gy))
-    return min(gaps)
+    a cube beside the place."""
+    return ends_clearance(PLACE, BANANA_TIP, axis, neighbour)
 
 
 def choose_place_axis(rig: Rig, ms: float = 150.0) -> float:
@@ -287,13 +288,7 @@ def test_the_recorded_place_of_layout_9_turns_the_banana_off_the_green_cube():
     assert not math.isnan(chosen), "no place axis formed"
 
     def clearance(a: float) -> float:
-        tips = [(place[0] + s * BANANA_TIP * math.cos(a), place[1] + s * BANANA_TIP * math.sin(a))
-                for s in (1.0, -1.0)]  # fmt: skip
-        return min(
-            math.hypot(max(abs(t[0] - green_cube[0]) - CUBE_HALF, 0.0),
-                       max(abs(t[1] - green_cube[1]) - CUBE_HALF, 0.0))
-            for t in tips
-        )  # fmt: skip
+        return ends_clearance(place, BANANA_TIP, a, green_cube)
 
     assert clearance(axis) < 0.02  # kept: a tip 1.6 cm from the cube (the banana is curved)
     assert clearance(chosen) >= 0.04, math.degrees(chosen)

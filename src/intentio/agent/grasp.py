@@ -179,45 +179,27 @@ def build_grasp(
                 input_noise_gain=p.noise,
             )
         )
-    arch.add(
-        NeuralField(
-            yaw,
-            sizes=(p.yaw_samples,),
-            tau=p.tau,
-            resting_level=p.resting_level,
-            sigmoid=sigmoid,
-            lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,))],
-            global_inhibition=p.global_inhibition,
-            input_noise_gain=p.noise,
-            border="cyclic",
+
+    def cyclic(name: str, samples: int, tau: float, global_inhibition: float) -> None:
+        """A selective field over an axis (0 .. 180 deg, cyclic): one peak."""
+        arch.add(
+            NeuralField(
+                name,
+                sizes=(samples,),
+                tau=tau,
+                resting_level=p.resting_level,
+                sigmoid=sigmoid,
+                lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,))],
+                global_inhibition=global_inhibition,
+                input_noise_gain=p.noise,
+                border="cyclic",
+            )
         )
-    )
-    arch.add(
-        NeuralField(
-            place_axis,
-            sizes=(axis_samples,),
-            tau=p.place_axis_tau,
-            resting_level=p.resting_level,
-            sigmoid=sigmoid,
-            lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,))],
-            global_inhibition=p.place_axis_global_inhibition,
-            input_noise_gain=p.noise,
-            border="cyclic",
-        )
-    )
-    arch.add(  # selective: one peak of its own width whatever the recalled width
-        NeuralField(
-            turn,
-            sizes=(axis_samples,),
-            tau=p.input_tau,
-            resting_level=p.resting_level,
-            sigmoid=sigmoid,
-            lateral_kernels=[GaussKernel(p.excitation, sigmas=(p.excitation_sigma,))],
-            global_inhibition=p.global_inhibition,
-            input_noise_gain=p.noise,
-            border="cyclic",
-        )
-    )
+
+    cyclic(yaw, p.yaw_samples, p.tau, p.global_inhibition)
+    cyclic(place_axis, axis_samples, p.place_axis_tau, p.place_axis_global_inhibition)
+    # the turn: selective too, so its peak has its own width whatever the recalled width
+    cyclic(turn, axis_samples, p.input_tau, p.global_inhibition)
     # the target's peak has ~target_samples samples: the product is the occupied fraction
     fingers = finger_weights(grid, p) / p.target_samples
     arch.connect(
