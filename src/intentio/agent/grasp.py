@@ -33,11 +33,11 @@ over a neighbour rolled or slid off it):
     place's centre.
 ``place_axis`` (axis samples over 0 .. 180 deg, cyclic, selective)
     The last view re-centred on that peak and summed under the carried body of each axis (a
-    bar ``body_reach`` to either side) inhibits; the target's own axis (input ``long``)
+    bar ``body_reach`` to either side) inhibits; the target's own axis (input ``keep_axis``)
     excites weakly, so the object keeps its axis where that fits. Output ``place_axis``: to be
     written into the orientation memory at the relational object's index (gate: the relation's
     CoS), the place's remembered axis.
-``turn`` (axis samples, input-driven)
+``turn`` (axis samples, cyclic, selective)
     That remembered axis (input ``place_recall``: the orientation memory read at the
     reference) AND Place's intention (input ``placing``): it resets the yaw field (uniform
     inhibition) and excites the fingers across the place's axis, so the wrist turns the
