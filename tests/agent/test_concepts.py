@@ -16,6 +16,7 @@ import pytest
 from plan_generator import random_plan
 
 from intentio.agent import ConceptParameters, build_conceptual_structure
+from intentio.agent.concepts import PREFIX
 from intentio.agent.rehearsal import Rehearsal, add_stand_ins, rehearsal_architecture, rehearse
 from intentio.dft import Architecture
 from intentio.plans import load_plan
@@ -178,3 +179,49 @@ def test_an_unknown_anchor_is_searched_first_and_is_not_a_role(fast_backend):
     assert structure["KNOWN"].output[y] > 0.5 and structure["KNOWN"].output[location] > 0.5
     assert matched_y < 0.5  # the anchor's match does not count as a found role
     assert structure["NEED"].output.max() < 0.5  # released once the anchor is known
+
+
+def _fig1_with_a_blocked_place(fast_backend, dissatisfied: bool):
+    """Figure 1, A3 first (seed 0), with A4's place "right of O2" found only once A1 is done
+    (scripted: held below threshold in the search stand-in until then), and, if
+    ``dissatisfied``, the dissatisfaction on after 1 s of searching for it in vain."""
+    from intentio.dft import ExternalInput, StaticGain
+
+    structure = rehearsal_architecture(FIG1, seed=0, backend=fast_backend)
+    arch = structure.architecture
+    no = structure.parameters.max_objects
+    blocked = arch.add(ExternalInput("test.blocked", (no,)))
+    arch.connect(blocked, "rehearsal.search")
+    dissatisfaction = arch.add(ExternalInput("test.dissatisfaction", ()))
+    arch.connect(dissatisfaction, PREFIX + "ACOD", StaticGain(structure.parameters.cod_gain))
+    place = structure.object_index["right_of:O2"]
+    searched_since, deferred, order = None, set(), []
+    while arch.time < 30000 and not structure.is_complete():
+        arch.run(duration=10.0)
+        a1_done = "A1" in structure.done_actions()
+        blocked.value = np.where(np.arange(no) == place, 0.0 if a1_done else -20.0, 0.0)
+        searching = "right_of:O2" in structure.selected_objects()
+        if searching and searched_since is None:
+            searched_since = arch.time
+        searched_since = searched_since if searching else None
+        waited = searched_since is not None and arch.time - searched_since > 1000.0
+        dissatisfaction.value = 1.0 if (dissatisfied and waited and not a1_done) else 0.0
+        deferred.update(structure.deferred_actions())
+        order += [a for a in structure.done_actions() if a not in order]
+    return structure, deferred, order
+
+
+def test_an_action_with_no_place_is_put_off_until_another_one_is_done(fast_backend):
+    structure, deferred, order = _fig1_with_a_blocked_place(fast_backend, dissatisfied=True)
+    assert structure.is_complete()
+    assert deferred == {"A4"}
+    assert order[0] == "A3" and order.index("A1") < order.index("A4")
+    assert FIG1.is_linear_extension(order), order
+    assert structure["DEFER"].output.max() < 0.5  # released by the next action's CoS
+    assert structure.active_actions() == []
+
+
+def test_without_the_dissatisfaction_the_action_waits_for_its_place_forever(fast_backend):
+    structure, deferred, order = _fig1_with_a_blocked_place(fast_backend, dissatisfied=False)
+    assert not structure.is_complete() and deferred == set()
+    assert order == ["A3"] and structure.active_actions() == ["A4"]

@@ -240,6 +240,34 @@ def test_no_peak_without_relation_boost_and_reference(relation, boost, reference
     assert arch[relations.outputs["cos"].element].output < 0.1
 
 
+@pytest.mark.parametrize("crowded", [False, True], ids=["a free place", "no free place"])
+def test_the_condition_of_failure_comes_seconds_into_a_search_with_no_place(
+    crowded, fast_backend
+):
+    arch, relations = scripted(fast_backend)
+    arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
+    left = (REFERENCE[0], REFERENCE[1] + 0.14)
+    arch["test.occupied"].value = disc(REFERENCE, 0.07) + (disc(left, 0.16) if crowded else 0)
+    select(arch, "left_of")
+    arch["test.searching"].value = 1.0
+    failure = relations.outputs["failure"].element
+    crossed = None
+    while arch.time < 8000.0 and (crossed is None or arch.time < crossed + 200.0):
+        arch.run(duration=50.0)
+        if crossed is None and arch[failure].output > 0.5:
+            crossed = arch.time
+    cos = float(arch[relations.outputs["cos"].element].output)
+    if crowded:  # tau ln 6 = 4.5 s: far beyond the relation's CoS when there is a place
+        assert cos < 0.1 and crossed is not None and 3500.0 <= crossed <= 5500.0
+    else:
+        assert cos > 0.9 and crossed is None
+    # the action put off (~0.2 s in the agent): the search ends and the node resets before
+    # the next action starts (~0.6 s), so it is not put off too
+    arch["test.searching"].value = 0.0
+    arch.run(duration=300.0)
+    assert arch[failure].output < 0.1
+
+
 def test_two_instances_coexist_under_their_prefixes(fast_backend):
     arch = Architecture(dt=DT, seed=1, backend=fast_backend)
     for prefix in ("left.", "right."):

@@ -34,6 +34,9 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   axis (where its body clears the neighbours at the relation's place) is written into the
   same memory at the relational object's index by the relation's CoS; read at the
   reference, it turns the yaw field during the Place.
+* **putting off**: the relation network's condition of failure (a relational location searched
+  for seconds without a place) is the conceptual structure's dissatisfaction: the action is
+  put off (``DEFER``) until another action is done, which may clear the place.
 * **anchors**: the relation network reads the anchor's place from index memory; an anchor not
   yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
   searched first, selected by the conceptual structure's ``NEED`` nodes (see concepts.py).
@@ -143,6 +146,7 @@ def build_agent(
     wire(arch, c["object"], pi["task"], WeightMatrix(perceptual, ()))
     wire(arch, c["object"], relations.inputs["relation"], relation_selection())
     wire(arch, c["object"], relations.inputs["boost"], WeightMatrix(relational, ()))
+    wire(arch, c["object"], relations.inputs["searching"], WeightMatrix(relational, ()))
     wire(arch, c["relative_to"], memory.inputs["read.relation"])
     wire(arch, memory.outputs["recall.relation"], relations.inputs["reference"],
          recall_over_indices(n_o, grid))  # fmt: skip
@@ -216,6 +220,8 @@ def build_agent(
 
     # motor -> conceptual structure: Transport's CoS is the action's condition of satisfaction
     wire(arch, motor.outputs["cos"], ci["motor_cos"])
+    # no place for a relational location: the action is put off until another one is done
+    wire(arch, relations.outputs["failure"], ci["dissatisfaction"])
 
     if plan is not None:
         concepts.load_plan(plan)

@@ -44,6 +44,15 @@ for another one), ``STALL`` rises and re-boosts (``RECALL``) the DR rows of all 
 and of the start, so every action whose predecessors are done becomes a candidate again.
 Successors of the action that just finished keep their advantage (the row boost of ``LAST``),
 which gives the paper's "A2 immediately follows A1".
+
+Beyond the paper: putting off an action that cannot go on. A condition of dissatisfaction
+(input ``dissatisfaction``, 0-D: in the agent, the relation network finding no place for a
+relational location) AND the active action's index switch on ``ACOD`` (N_A), which latches
+``DEFER`` (N_A). ``DEFER`` holds its action below threshold as an open precondition does; with
+no action active, ``STALL`` re-boosts the rows of the finished actions and another candidate
+starts. The next action's CoS releases every ``DEFER``, and the action put off competes again
+on a table that action changed (a banana with no room right of the plate while the donut of
+another action lies there: layouts 13 and 20 of the trials).
 """
 
 from __future__ import annotations
@@ -159,12 +168,14 @@ class ConceptualStructure:
 
     @property
     def inputs(self) -> dict[str, InputPort]:
-        """``match`` (0-D perceptual match of the searched object) and ``motor_cos`` (0-D
-        motor condition of satisfaction of the active action)."""
+        """``match`` (0-D perceptual match of the searched object), ``motor_cos`` (0-D
+        motor condition of satisfaction of the active action) and ``dissatisfaction`` (0-D: the
+        active action cannot go on)."""
         p = self.parameters
         return {
             "match": InputPort(PREFIX + "FOUND", couplings=(StaticGain(p.match_gain),)),
             "motor_cos": InputPort(PREFIX + "ACOS", couplings=(StaticGain(p.cos_gain),)),
+            "dissatisfaction": InputPort(PREFIX + "ACOD", couplings=(StaticGain(p.cod_gain),)),
         }
 
     def connect_match(self, source: Element | str, *couplings) -> None:
@@ -194,6 +205,11 @@ class ConceptualStructure:
         out = self["relative_to"].output
         names = [o for o, i in self.object_index.items() if out[i] > 0.5]
         return names[0] if len(names) == 1 else None
+
+    def deferred_actions(self) -> list[str]:
+        """Actions whose DEFER node is on (put off until another action completes)."""
+        on = self["DEFER"].output > 0.5
+        return [a for a, i in self.action_index.items() if on[i]]
 
     def done_actions(self) -> list[str]:
         """Actions whose DONE node is on."""
@@ -280,6 +296,8 @@ def build_conceptual_structure(
     node_array("LAST", (na + 1,), self_excitation=p.memory_self_excitation)
     node_array("RECALL", (na + 1,), tau=p.tau_fast)
     node_array("ACOS", (na,), tau=p.tau_fast)
+    node_array("ACOD", (na,), tau=p.tau_fast)
+    node_array("DEFER", (na,), self_excitation=p.memory_self_excitation)
     node_array("MATCH", (na, no), self_excitation=p.match_self_excitation)
     node_array("FOUND", (no,), tau=p.tau_fast)
     node_array("KNOWN", (no,), tau=p.tau_fast, self_excitation=p.memory_self_excitation)
@@ -323,6 +341,7 @@ def build_conceptual_structure(
             StaticGain(-p.precondition_block),
             expand,
         )
+        connect("DEFER", target, StaticGain(-p.defer_block), expand)
     # DR support reaches only the action concept bound to the index (gated by the plan
     # pattern): support plus index excitation would otherwise lift unbound concept nodes of
     # the candidate to threshold (-5 + 3 + 3); the roles follow through the index (AT, AR)
@@ -377,6 +396,12 @@ def build_conceptual_structure(
         WeightMatrix(-p.done_inhibition * select_actions),
         Projection((0,), (na, no)),
     )
+
+    # putting off an action that cannot go on (beyond the paper)
+    connect("AC", "ACOD", action_max, StaticGain(p.cod_gain))
+    connect("ACOD", "DEFER", StaticGain(p.memory_self_excitation))
+    connect("ACOS", "DEFER", Projection((None,), (), "sum"), Projection((), (na,)),
+            StaticGain(-p.defer_release))  # fmt: skip
 
     # anchors first (beyond the paper): a relational location is read off its anchor's place
     # in index memory, which holds it only once the anchor was found. KNOWN_o latches the

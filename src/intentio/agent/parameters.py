@@ -64,6 +64,13 @@ class ConceptParameters:
     # NEED_a into a's bound OC nodes: -5 + 3 (plan) + 8 - 5 (the selected location inhibits)
     # = +1, so the anchor wins over the location that asked for it
     need_support: float = 8.0
+    # beyond the paper: an action that cannot go on is put off (see concepts.py docstring).
+    # The dissatisfaction (0-D, ~1) AND the action's index into ACOD (-5 + 3 + 3), which
+    # latches DEFER; DEFER holds the action down as an open precondition does, until another
+    # action's CoS (-5 + 6 - 10) lets it compete again
+    cod_gain: float = 3.0
+    defer_block: float = 8.0
+    defer_release: float = 10.0
 
     def validate(self) -> None:
         """Raise ValueError for unusable sizes."""
@@ -354,6 +361,13 @@ class RelationParameters:
     # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
     cos_tau: float = 100.0
     cos_gain: float = 7.0  # max output of a peak (~1) reaches -5 + 7 = +2; rest (1e-3) cannot
+    # -- condition of failure: no place for the searched relational location ---------------
+    # a slow node driven while a relational location is searched (~1): -5 + 6 crosses 0 after
+    # tau ln 6 = 4.5 s (the relation's CoS came 0.28-0.52 s into the search in 128 of the 129
+    # searches of the 20-seed and 20-layout sweeps, 3.2 s in one); the CoS holds it down
+    failure_tau: float = 2500.0
+    failure_gain: float = 6.0
+    failure_cos_inhibition: float = 10.0
     # -- evaluation from ground truth (report), not used by the network --------------------
     angular_tolerance: float = 0.5236  # 30 deg around the relation's axis (MODEL.md 6.3)
     on_top_tolerance: float = 0.03  # target centre this close to the reference's centre

@@ -36,6 +36,10 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
     On while ``location`` holds a peak. Meant to gate the index-memory write of the
     relational object (``gate`` = cos, ``location`` = location, ``index`` = its object index)
     and to be that object's match for the conceptual structure.
+``failure`` (node, slow)
+    The condition of failure: a relational location searched (input ``searching``, 0-D) for
+    seconds without a CoS, so the table has no place for it now (crowded by other objects).
+    Meant as the conceptual structure's dissatisfaction: the action is put off.
 
 Wire ``occupied`` from the objects on the table (in the agent: perception's last view), not
 from index memory's relational slices: the written location would then inhibit itself.
@@ -283,6 +287,8 @@ def build_relations(
     input_driven(reference, grid.shape)
     input_driven(occupancy, grid.shape)
     input_driven(cos, (), tau=p.cos_tau)
+    failure = prefix + "failure"
+    input_driven(failure, (), tau=p.failure_tau)
     arch.add(
         NeuralField(
             location,
@@ -306,6 +312,7 @@ def build_relations(
     edge.value = edge_nearness(grid, p.edge_sigma)
     arch.connect(edge, location, StaticGain(-p.edge_inhibition))
     arch.connect(location, cos, Projection((None, None), (), "max"), StaticGain(p.cos_gain))
+    arch.connect(cos, failure, StaticGain(-p.failure_cos_inhibition))
     weights = p.template_gain * templates.reshape(count, -1).T
     inputs = {
         "relation": InputPort(
@@ -320,10 +327,12 @@ def build_relations(
         "boost": InputPort(
             location, couplings=(Projection((), grid.shape), StaticGain(p.boost_gain)), shape=()
         ),
+        "searching": InputPort(failure, couplings=(StaticGain(p.failure_gain),), shape=()),
     }
     outputs = {
         "location": OutputPort(location, shape=grid.shape),
         "cos": OutputPort(cos),
+        "failure": OutputPort(failure),
         "template": OutputPort(template, shape=(size, size)),
         "reference": OutputPort(reference, shape=grid.shape),
     }

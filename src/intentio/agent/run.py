@@ -50,6 +50,8 @@ def _probes(agent: Agent) -> list[Probe]:
               lambda o: o.max(axis=(1, 2))[:no]),
         Probe("object_found", PREFIX + "MATCH", objects, lambda o: o.max(axis=0)[:no]),
         Probe("action_done", PREFIX + "DONE", actions, lambda o: o[1 : na + 1]),
+        Probe("action_deferred", PREFIX + "DEFER", actions, lambda o: o[:na]),
+        Probe("relation_failure", net.relations.outputs["failure"].element, ["relation"]),
         Probe("plan_complete", PREFIX + "complete", ["complete"]),
     ]  # fmt: skip
     for b in SEQUENCE:
@@ -77,6 +79,9 @@ def stage_of(agent: Agent) -> tuple[str | None, str, str]:
     if searched:
         spec = agent.plan.objects[searched[0]]
         return action, ("relation" if spec.is_location else "search"), f"search {searched[0]}"
+    deferred = structure.deferred_actions()
+    if action is None and deferred:  # put off for want of a place, nothing else can start
+        return deferred[0], "relation", "put off: no place for its relational location"
     return action, "stall", "nothing"
 
 
