@@ -142,6 +142,21 @@ def test_a_long_target_is_grasped_across_its_axis(axis_deg):
     assert axis_distance(yaw, axis + math.pi / 2) < math.radians(15), math.degrees(yaw)
 
 
+def test_a_remembered_axis_does_not_choose_the_yaw_before_the_reach_sees_the_neighbours():
+    """Layout 19 of the trials: the blue donut remembered with the axis of the banana lying
+    beside it (its attended footprint took in the banana's end). Transport's intention comes
+    ~200 ms before Grab reaches: the axis alone formed a yaw peak then, across the remembered
+    axis, and it held against the neighbour under a finger. The axis counts only with the
+    reach's grasp point, together with the free space round it."""
+    neighbour = (TARGET[0] + 0.065, TARGET[1])
+    rig = Rig([arm_target(*TARGET, radius=0.035), square(*neighbour)], axis=math.radians(90))
+    assert pad_clearance(0.0, neighbour) == 0.0  # across the remembered axis: on the cube
+    assert math.isnan(rig.run(200, reaching=0, holding=1)), "a yaw peak before the reach"
+    yaw = rig.run(700, reaching=1, holding=1)
+    assert not math.isnan(yaw), "no yaw peak formed"
+    assert pad_clearance(yaw, neighbour) >= 0.01, math.degrees(yaw)
+
+
 def test_transport_holds_the_yaw_through_the_place_and_lets_it_go_after():
     """Chosen at 115 deg away from a neighbour; then the arm target moves to a place with an
     object across that yaw (Grab's reach over): the peak stays; Transport off: no peak."""

@@ -241,9 +241,7 @@ def test_no_peak_without_relation_boost_and_reference(relation, boost, reference
 
 
 @pytest.mark.parametrize("crowded", [False, True], ids=["a free place", "no free place"])
-def test_the_condition_of_failure_comes_seconds_into_a_search_with_no_place(
-    crowded, fast_backend
-):
+def test_the_condition_of_failure_comes_seconds_into_a_search_with_no_place(crowded, fast_backend):
     arch, relations = scripted(fast_backend)
     arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
     left = (REFERENCE[0], REFERENCE[1] + 0.14)

@@ -18,7 +18,10 @@ next target). The sub-network (:func:`build_grasp`), on the agent's :class:`Tabl
     The occupancy cross-correlated with the target peak (``FieldConvolution`` with the flipped
     target as kernel: the table re-centred on the grasp point) and summed under the two finger
     footprints of each yaw (a weight matrix) inhibits; a preference for the start yaw
-    (``default``) and the remembered footprint axis turned by 90 deg (input ``axis``) excite.
+    (``default``) and the remembered footprint axis turned by 90 deg excite.
+``axis`` (axis samples, input-driven)
+    The target's remembered footprint axis (input ``axis``) AND the grasp point's peak: the
+    axis preference arrives with the free space round the grasp point, not before it.
     The target's peak (its max) lifts the field so one peak forms where the fingers land on
     bare table; Transport's intention (input ``holding``, 0-D) alone holds that peak through
     the Place, so the carried object keeps its yaw, and lets it decay after.
@@ -157,10 +160,17 @@ def build_grasp(
     p = params or GraspParameters()
     sigmoid = AbsSigmoid(beta=p.beta)
     target, occupancy, yaw = prefix + "target", prefix + "occupancy", prefix + "yaw"
+    axis = prefix + "axis"
     place, place_axis, turn = prefix + "place", prefix + "place_axis", prefix + "turn"
     arch.add(
         NeuralField(
             occupancy, sizes=grid.shape, tau=p.input_tau, resting_level=p.resting_level,
+            sigmoid=sigmoid, input_noise_gain=0.0,
+        )
+    )  # fmt: skip
+    arch.add(
+        NeuralField(
+            axis, sizes=(axis_samples,), tau=p.input_tau, resting_level=p.resting_level,
             sigmoid=sigmoid, input_noise_gain=0.0,
         )
     )  # fmt: skip
@@ -225,7 +235,14 @@ def build_grasp(
         place, place_axis, Projection((None, None), (), "max"), Projection((), (axis_samples,)),
         StaticGain(p.place_boost),
     )  # fmt: skip
+    # the remembered axis counts only with the grasp point (an AND): before it, Transport's
+    # intention and the axis alone formed a yaw peak that the neighbours seen then could not move
+    arch.connect(
+        target, axis, Projection((None, None), (), "max"), Projection((), (axis_samples,)),
+        StaticGain(p.axis_input_gain),
+    )  # fmt: skip
     turned = axis_to_yaw(axis_samples, p)
+    arch.connect(axis, yaw, WeightMatrix(turned), StaticGain(p.axis_gain))
     arch.connect(turn, yaw, WeightMatrix(turned), StaticGain(p.turn_gain))
     arch.connect(
         turn, yaw, Projection((None,), (), "max"), Projection((), (p.yaw_samples,)),
@@ -243,11 +260,7 @@ def build_grasp(
         "occupied": InputPort(
             occupancy, couplings=(StaticGain(p.occupancy_gain),), shape=grid.shape
         ),
-        "axis": InputPort(
-            yaw,
-            couplings=(WeightMatrix(axis_to_yaw(axis_samples, p)), StaticGain(p.axis_gain)),
-            shape=(axis_samples,),
-        ),
+        "axis": InputPort(axis, couplings=(StaticGain(p.axis_input_gain),), shape=(axis_samples,)),
         "reaching": InputPort(
             target,
             couplings=(Projection((), grid.shape), StaticGain(p.reaching_gain)),

@@ -915,6 +915,12 @@ class GraspParameters:
     default_amplitude: float = 1.0
     default_sigma: float = 0.25  # rad
     axis_gain: float = 4.0
+    # the remembered axis (output ~1) AND the grasp point's peak (max ~1): -5 + 3 + 3 = +1;
+    # with the axis straight into the yaw field, Transport's intention (~200 ms before Grab
+    # reaches) and the axis formed a peak alone (-5 + 3.5 + 4), held against the neighbour
+    # the reach then saw under a finger (layout 19 of the trials: the donut remembered with
+    # the axis of the banana beside it)
+    axis_input_gain: float = 3.0
     axis_sigma: float = 1.0  # samples: the orientation code resampled onto the yaw axis
     # yaw field: selective (one peak, cyclic over 180 deg). The target's peak (Grab reaching)
     # and Transport's intention lift it to -5 + 5 + 3.5 (+1 more at the start yaw): a peak
@@ -953,8 +959,9 @@ class GraspParameters:
     place_axis_global_inhibition: float = -1.5
     # the turn at the Place: the place's remembered axis AND Place's intention (-5 + 3 + 3, a
     # selective field); its peak inhibits every yaw by turn_reset (the held peak, -5 + 3.5 +
-    # 4 (the target's axis) + ~2.8 (its own excitation), falls below 0) and excites the
-    # fingers across the place's axis by turn_gain per sample (one sample: -5 + 3.5 + 10 - 7)
+    # ~2.8 (its own excitation; the target's axis counted only while Grab reached), falls
+    # below 0) and excites the fingers across the place's axis by turn_gain per sample (one
+    # sample: -5 + 3.5 + 10 - 7)
     turn_input_gain: float = 3.0
     turn_gain: float = 10.0
     turn_reset: float = 7.0
