@@ -35,8 +35,9 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
   same memory at the relational object's index by the relation's CoS; read at the
   reference, it turns the yaw field during the Place.
 * **putting off**: the relation network's condition of failure (a relational location searched
-  for seconds without a place) is the conceptual structure's dissatisfaction: the action is
-  put off (``DEFER``) until another action is done, which may clear the place.
+  for seconds without a place) and a search given up (perception's condition of failure held
+  for seconds: ``agent.give_up``) are the conceptual structure's dissatisfaction: the action is
+  put off (``DEFER``) until another action is done, which may clear the place or the view.
 * **anchors**: the relation network reads the anchor's place from index memory; an anchor not
   yet found (Figure 1 in the order A3 first: A4's "right of O2" before any search of O2) is
   searched first, selected by the conceptual structure's ``NEED`` nodes (see concepts.py).
@@ -220,8 +221,10 @@ def build_agent(
 
     # motor -> conceptual structure: Transport's CoS is the action's condition of satisfaction
     wire(arch, motor.outputs["cos"], ci["motor_cos"])
-    # no place for a relational location: the action is put off until another one is done
+    # no place for a relational location, or a search given up: the action is put off until
+    # another one is done
     wire(arch, relations.outputs["failure"], ci["dissatisfaction"])
+    wire(arch, OutputPort(_add_give_up(arch, p, pe["failure"])), ci["dissatisfaction"])
 
     if plan is not None:
         concepts.load_plan(plan)
@@ -229,6 +232,20 @@ def build_agent(
         arch, grid, p, concepts, perception, scene, memory, heights, orientations, relations,
         motor, grasp, roles, vacancy, sensors,
     )  # fmt: skip
+
+
+def _add_give_up(arch: Architecture, p: AgentParameters, failure: OutputPort) -> str:
+    """A slow node: the search's condition of failure held for seconds (a search given up)."""
+    name = "agent.give_up"
+    c = p.concepts
+    arch.add(
+        NeuralField(
+            name, tau=p.give_up_tau, resting_level=c.resting_level,
+            sigmoid=AbsSigmoid(beta=c.beta), input_noise_gain=0.0,
+        )
+    )  # fmt: skip
+    wire(arch, failure, InputPort(name, couplings=(StaticGain(p.give_up_gain),)))
+    return name
 
 
 def _add_roles(arch: Architecture, p: AgentParameters, n_o: int) -> str:

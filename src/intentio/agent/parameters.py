@@ -363,9 +363,10 @@ class RelationParameters:
     cos_gain: float = 7.0  # max output of a peak (~1) reaches -5 + 7 = +2; rest (1e-3) cannot
     # -- condition of failure: no place for the searched relational location ---------------
     # a slow node driven while a relational location is searched (~1): -5 + 6 crosses 0 after
-    # tau ln 6 = 4.5 s (the relation's CoS came 0.28-0.52 s into the search in 128 of the 129
-    # searches of the 20-seed and 20-layout sweeps, 3.2 s in one); the CoS holds it down
-    failure_tau: float = 2500.0
+    # tau ln 6 = 7.2 s (the relation's CoS came 0.28-0.52 s into the search in 128 of the 129
+    # searches of the 20-seed and 20-layout sweeps, 3.2 s in one; after 4.5 s, the place of
+    # that layout, 16, was given up twice); the CoS holds it down
+    failure_tau: float = 4000.0
     failure_gain: float = 6.0
     failure_cos_inhibition: float = 10.0
     # -- evaluation from ground truth (report), not used by the network --------------------
@@ -1004,6 +1005,12 @@ class AgentParameters:
     roles_tau: float = 20.0
     roles_match_gain: float = 2.0
     roles_action_gain: float = 1.5
+    # a search given up (beyond the paper): perception's condition of failure (nothing left
+    # that could match, ~1) for tau ln 6 = 3.9 s into a slow node, the conceptual structure's
+    # dissatisfaction: the action is put off. The failure node came on for 2-3 s in searches
+    # that then found their object on the table's unexplored parts (layouts 6 and 16)
+    give_up_tau: float = 2200.0
+    give_up_gain: float = 6.0
     fixation_height: float = 0.03  # m: where a saccade aims (object middles)
     # scene-memory recall into perception, times its port gain (8): a remembered cued object
     # that is out of view is a candidate (-5 + 8 > 0; at 3 in all, the objects near the robot

@@ -64,8 +64,15 @@ def _on(agent: Agent, element: str) -> np.ndarray:
     return np.asarray(agent.arch[element].output)
 
 
-def stage_of(agent: Agent) -> tuple[str | None, str, str]:
-    """(active action, stage, behaviour) read off the nodes (for progress and stalls)."""
+PUT_OFF = {  # why an action was put off (the failure event before it) -> its stall behaviour
+    "search": "put off: the search found nothing that matches",
+    "relation": "put off: no place for its relational location",
+}
+
+
+def stage_of(agent: Agent, put_off: dict[str, str] | None = None) -> tuple[str | None, str, str]:
+    """(active action, stage, behaviour) read off the nodes (for progress and stalls);
+    ``put_off`` maps an action put off to the stage that gave up (``search``, ``relation``)."""
     net = agent.network
     structure = net.concepts
     active = structure.active_actions()
@@ -80,8 +87,9 @@ def stage_of(agent: Agent) -> tuple[str | None, str, str]:
         spec = agent.plan.objects[searched[0]]
         return action, ("relation" if spec.is_location else "search"), f"search {searched[0]}"
     deferred = structure.deferred_actions()
-    if action is None and deferred:  # put off for want of a place, nothing else can start
-        return deferred[0], "relation", "put off: no place for its relational location"
+    if action is None and deferred:  # put off, and nothing else can start
+        stage = (put_off or {}).get(deferred[0], "relation")
+        return deferred[0], stage, PUT_OFF[stage]
     return action, "stall", "nothing"
 
 
@@ -130,9 +138,11 @@ def run_plan(
     harness: Callable[[World, Agent, float], None] | None = None,
 ) -> RunResult:
     """Perform ``plan_path`` on ``scene_path``; see the module docstring. A search whose
-    failure node (nothing left that could match) stays on for ``failure_ms`` ends the run as a
-    stall too. ``harness(world, agent, now_ms)`` (evaluation only, e.g. ``intentio trials
-    --perturb``) is called after every control step; it may change the world, never the agent."""
+    failure node (nothing left that could match) stays on for ``failure_ms``, or
+    ``failure_ms`` with no action active and one put off (nothing else could start), ends the
+    run as a stall too. ``harness(world, agent, now_ms)`` (evaluation only, e.g. ``intentio
+    trials --perturb``) is called after every control step; it may change the world, never
+    the agent."""
     plan, scene = load_plan(Path(plan_path)), load_scene(Path(scene_path))
     world = World(scene, seed=seed, width=camera_size[0], height=camera_size[1])
     agent = Agent(world, plan, params, seed=seed)
@@ -150,7 +160,8 @@ def run_plan(
     order: list[str] = []
     start = time.perf_counter()
     last_progress = 0.0
-    complete_since = failed_since = None
+    complete_since = failed_since = idle_since = None
+    gave_up, put_off = "relation", {}  # the last failure event; why each action was put off
     failure = net.perception.outputs["failure"].element
     stall = None
     interrupted = False
@@ -165,6 +176,10 @@ def run_plan(
                     name = event.detail.get("name")
                     if event.kind in PROGRESS:
                         last_progress = now
+                    if event.kind in ("search_failure", "relation_failure"):
+                        gave_up = event.kind.split("_")[0]
+                    elif event.kind == "action_deferred":
+                        put_off[name] = gave_up
                     if event.kind == "action_selected":
                         actions[name].start_ms = actions[name].start_ms or now
                     elif event.kind == "action_done":
@@ -204,12 +219,18 @@ def run_plan(
                 failed_since = now if failed_since is None else failed_since
             else:
                 failed_since = None
-            if failed_since is not None and now - failed_since >= failure_ms:
-                stall = _stall(agent, now, now - failed_since)
-                log.add(now, "stall", action=stall.action, stage=stall.stage)
-                break
-            if now - last_progress > stall_ms:
-                stall = _stall(agent, now, stall_ms)
+            structure = net.concepts
+            if structure.deferred_actions() and not structure.active_actions():
+                idle_since = now if idle_since is None else idle_since
+            else:
+                idle_since = None
+            for since in (failed_since, idle_since):
+                if since is not None and now - since >= failure_ms:
+                    stall = _stall(agent, now, now - since, put_off)
+                    break
+            if stall is None and now - last_progress > stall_ms:
+                stall = _stall(agent, now, stall_ms, put_off)
+            if stall is not None:
                 log.add(now, "stall", action=stall.action, stage=stall.stage)
                 break
     except KeyboardInterrupt:
@@ -235,9 +256,9 @@ def run_plan(
     )  # fmt: skip
 
 
-def _stall(agent: Agent, now: float, stall_ms: float) -> Stall:
+def _stall(agent: Agent, now: float, stall_ms: float, put_off: dict[str, str]) -> Stall:
     net = agent.network
-    action, stage, behaviour = stage_of(agent)
+    action, stage, behaviour = stage_of(agent, put_off)
     fields = {
         "priority": net.perception.outputs["priority"].element,
         "saccade_target": net.perception.outputs["saccade_target"].element,
