@@ -74,6 +74,40 @@ def test_an_object_seen_but_never_attended_is_an_occupied_place_for_placements()
     assert np.asarray(arch[occupancy].output)[spot] < 0.05
 
 
+@pytest.mark.slow
+def test_a_search_given_up_puts_its_action_off_and_another_one_starts():
+    # the whole table seen bare: nothing could match, the search's failure node comes on; held
+    # ~3.9 s it puts the action off (not at once: a failure of 2-3 s was followed by a find on
+    # the unexplored parts of the table in layouts 6 and 16 of the trials)
+    from intentio.plans.io import parse_plan_text
+
+    plan = parse_plan_text(
+        "objects: {X: [purple, sphere], Y: [green, plate], Z: [red, cube]}\n"
+        "actions: {A1: {action: transport, target: X, reference: {on_top_of: Y}},\n"
+        "          A2: {action: transport, target: Z, reference: {on_top_of: Y}}}\n"
+    )
+    net = _network(plan)
+    arch, structure = net.arch, net.concepts
+    sensors = net.perception.sensors
+    arch[sensors["table.view"]].value = np.ones(net.grid.shape)
+    arch[sensors["table.saliency"]].value = np.zeros(net.grid.shape)
+    failure = net.perception.outputs["failure"].element
+    first, failed_at, put_off_at = None, None, None
+    while arch.time < 12000.0 and put_off_at is None:
+        arch.run(duration=50.0)
+        first = first or (structure.active_actions() or [None])[0]
+        if failed_at is None and float(arch[failure].output) > 0.5:
+            failed_at = arch.time
+        if structure.deferred_actions():
+            put_off_at = arch.time
+    assert first is not None and failed_at is not None and put_off_at is not None
+    assert structure.deferred_actions() == [first]
+    assert 3000.0 <= put_off_at - failed_at <= 5000.0
+    arch.run(duration=1500.0)
+    other = "A2" if first == "A1" else "A1"
+    assert structure.active_actions() == [other] and structure.deferred_actions() == [first]
+
+
 _FIG1_RUNS: dict[int, tuple[object, list[dict]]] = {}
 
 
