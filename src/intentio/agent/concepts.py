@@ -47,12 +47,13 @@ which gives the paper's "A2 immediately follows A1".
 
 Beyond the paper: putting off an action that cannot go on. A condition of dissatisfaction
 (input ``dissatisfaction``, 0-D: in the agent, the relation network finding no place for a
-relational location) AND the active action's index switch on ``ACOD`` (N_A), which latches
-``DEFER`` (N_A). ``DEFER`` holds its action below threshold as an open precondition does; with
-no action active, ``STALL`` re-boosts the rows of the finished actions and another candidate
-starts. The next action's CoS releases every ``DEFER``, and the action put off competes again
-on a table that action changed (a banana with no room right of the plate while the donut of
-another action lies there: layouts 13 and 20 of the trials).
+relational location, or a search given up) AND the active action's index switch on ``ACOD``
+(N_A), which latches ``DEFER`` (N_A). ``DEFER`` holds its action below threshold as an open
+precondition does; with no action active, ``STALL`` re-boosts the rows of the finished actions
+and another candidate starts. The next action's CoS releases every ``DEFER``, and the action put
+off competes again on a table that action changed (layouts 10 and 16 of the trials: a red cube
+the first search never inspected, found by the second; a place left of the plate found on the
+second try).
 """
 
 from __future__ import annotations
