@@ -250,13 +250,13 @@ def test_the_condition_of_failure_comes_seconds_into_a_search_with_no_place(crow
     arch["test.searching"].value = 1.0
     failure = relations.outputs["failure"].element
     crossed = None
-    while arch.time < 8000.0 and (crossed is None or arch.time < crossed + 200.0):
+    while arch.time < 10000.0 and (crossed is None or arch.time < crossed + 200.0):
         arch.run(duration=50.0)
         if crossed is None and arch[failure].output > 0.5:
             crossed = arch.time
     cos = float(arch[relations.outputs["cos"].element].output)
-    if crowded:  # tau ln 6 = 4.5 s: far beyond the relation's CoS when there is a place
-        assert cos < 0.1 and crossed is not None and 3500.0 <= crossed <= 5500.0
+    if crowded:  # tau ln 6 = 7.2 s: far beyond the relation's CoS when there is a place
+        assert cos < 0.1 and crossed is not None and 6000.0 <= crossed <= 8500.0
     else:
         assert cos > 0.9 and crossed is None
     # the action put off (~0.2 s in the agent): the search ends and the node resets before
