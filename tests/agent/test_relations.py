@@ -4,6 +4,7 @@ through its ports with scripted inputs (and once through the index memory)."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -276,6 +277,50 @@ def test_two_instances_coexist_under_their_prefixes(fast_backend):
     arch.run(duration=200.0)
     fields = [e for e in arch.elements.values() if e.kind == "field"]
     assert max(float(e.output.max()) for e in fields) < 0.5  # nothing without input
+
+
+@pytest.mark.parametrize("urgency", [False, True], ids=["without urgency", "with urgency"])
+def test_a_place_short_of_threshold_forms_seconds_into_the_search(urgency, fast_backend):
+    """The relation inputs recorded while layout 13 of the trials searched a place left of the
+    green plate: the plate recalled 4 cm off its footprint, so its uncancelled rim and the
+    objects round it leave only the window's rim, 0.3-0.6 below threshold (the recorded
+    search gave up after 7.2 s). The urgency's growing boost forms the peak a second or two
+    into the search; index memory holds what the CoS writes."""
+    recorded = np.load(Path(__file__).parent.parent / "data" / "layout13_relation.npz")
+    arch, relations = scripted(fast_backend)
+    memory = build_index_memory(arch, GRID, 2)
+    arch.add(ExternalInput("test.index", (2,)))
+    wire(arch, OutputPort("test.index"), memory.inputs["index"])
+    wire(arch, relations.outputs["location"], memory.inputs["location"])
+    wire(arch, relations.outputs["cos"], memory.inputs["gate"])
+    # the occupancy field's recorded output is its own input where no reference cancels it
+    arch["test.reference"].value = recorded["reference"]
+    arch["test.occupied"].value = recorded["occupancy"]
+    select(arch, "left_of")
+    arch["test.searching"].value = 1.0
+    arch["test.urgency"].value = 1.0 if urgency else 0.0
+    arch["test.index"].value = np.array([1.0, 0.0])
+    cos = arch[relations.outputs["cos"].element]
+    found = None
+    while arch.time < 8000.0 and found is None:
+        arch.run(duration=50.0)
+        found = arch.time if cos.output > 0.5 else None
+    if not urgency:
+        assert found is None
+        assert arch[relations.outputs["failure"].element].output > 0.5  # given up
+        return
+    assert found is not None and 800.0 <= found <= 3000.0  # the usual CoS: 0.3-0.5 s
+    place = peaks(arch[relations.outputs["location"].element].output)
+    assert len(place) == 1
+    plate = tuple(GRID.to_metres(*ndimage.center_of_mass(recorded["reference"])))
+    assert relation_holds("left_of", place[0], plate, PARAMS)
+    arch.run(duration=100.0)  # the match; then the search ends, the location peak decays
+    for name in ("boost", "searching", "urgency", "index"):
+        arch[f"test.{name}"].value = 0.0
+    arch.run(duration=2000.0)
+    assert cos.output < 0.1
+    written = peaks(arch[memory.outputs["memory"].element].output[0])
+    assert len(written) == 1 and np.hypot(*np.subtract(written[0], place[0])) <= 0.02
 
 
 # -- the full chain with the index memory ----------------------------------------------------

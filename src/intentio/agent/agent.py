@@ -148,6 +148,7 @@ def build_agent(
     wire(arch, c["object"], relations.inputs["relation"], relation_selection())
     wire(arch, c["object"], relations.inputs["boost"], WeightMatrix(relational, ()))
     wire(arch, c["object"], relations.inputs["searching"], WeightMatrix(relational, ()))
+    wire(arch, c["object"], relations.inputs["urgency"], WeightMatrix(relational, ()))
     wire(arch, c["relative_to"], memory.inputs["read.relation"])
     wire(arch, memory.outputs["recall.relation"], relations.inputs["reference"],
          recall_over_indices(n_o, grid))  # fmt: skip

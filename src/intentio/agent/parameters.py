@@ -360,7 +360,13 @@ class RelationParameters:
     # slow: the CoS rises ~125 ms after the first peak, when the competition between places
     # on next_to's ring (up to ~125 ms with several peaks) is over, so one place is written
     cos_tau: float = 100.0
-    cos_gain: float = 7.0  # max output of a peak (~1) reaches -5 + 7 = +2; rest (1e-3) cannot
+    # the CoS reads the largest value of the location output blurred (sigma 1.5 cm): a peak of
+    # >= ~8 samples (0.42 x 12 > 5) switches it on, a crossing of one sample (0.05 x 12) does
+    # not; on the max alone (gain 7) a place that crossed by a hair fired the CoS with a peak
+    # too small for index memory to hold (layout 5 of the trials: the Place reached for
+    # nothing); the boosted field's floor (~0.005) cannot
+    cos_gain: float = 12.0
+    cos_sigma: float = 0.015
     # -- condition of failure: no place for the searched relational location ---------------
     # a slow node driven while a relational location is searched (~1): -5 + 6 crosses 0 after
     # tau ln 6 = 7.2 s (the relation's CoS came 0.28-0.52 s into the search in 128 of the 129
@@ -369,6 +375,16 @@ class RelationParameters:
     failure_tau: float = 4000.0
     failure_gain: float = 6.0
     failure_cos_inhibition: float = 10.0
+    # -- urgency: a boost that grows while the search lasts (logistic node, -5 + 8 x searching,
+    # tau 1.5 s): +0.14 at 0.5 s (the usual CoS), +0.5 at 1.2 s, +1.4 at 3 s. A place at the
+    # window's rim held the location field 0.3-0.6 short of threshold for the whole 7.2 s
+    # (layout 13 of the trials: both relational actions put off), and one that crossed by a
+    # hair (max -0.03 for a second) fired the CoS with a peak too small for index memory to
+    # hold (layout 5: the Place reached for nothing)
+    urgency_tau: float = 1500.0
+    urgency_gain: float = 8.0
+    urgency_beta: float = 1.0
+    urgency_boost: float = 1.5
     # -- evaluation from ground truth (report), not used by the network --------------------
     angular_tolerance: float = 0.5236  # 30 deg around the relation's axis (MODEL.md 6.3)
     on_top_tolerance: float = 0.03  # target centre this close to the reference's centre

@@ -33,13 +33,18 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
     (input ``boost``, 0-D). The transform alone stays below threshold; with the boost one
     peak forms.
 ``cos`` (node)
-    On while ``location`` holds a peak. Meant to gate the index-memory write of the
+    On while ``location`` holds a peak (its output blurred, so it must cover a few cm^2). Meant to gate the index-memory write of the
     relational object (``gate`` = cos, ``location`` = location, ``index`` = its object index)
     and to be that object's match for the conceptual structure.
 ``failure`` (node, slow)
     The condition of failure: a relational location searched (input ``searching``, 0-D) for
     seconds without a CoS, so the table has no place for it now (crowded by other objects).
     Meant as the conceptual structure's dissatisfaction: the action is put off.
+``urgency`` (node, graded)
+    Driven by the same search (input ``urgency``), it rises over a second or two and adds a
+    growing boost to ``location``: a place that the transform leaves just short of threshold
+    (at the window's rim, beside an object or the edge) forms a peak seconds into the search,
+    and a crossing by a hair becomes a full peak before the CoS writes it.
 
 Wire ``occupied`` from the objects on the table (in the agent: perception's last view), not
 from index memory's relational slices: the written location would then inhibit itself.
@@ -289,6 +294,8 @@ def build_relations(
     input_driven(cos, (), tau=p.cos_tau)
     failure = prefix + "failure"
     input_driven(failure, (), tau=p.failure_tau)
+    urgency = prefix + "urgency"
+    input_driven(urgency, (), tau=p.urgency_tau, sigmoid=ExpSigmoid(beta=p.urgency_beta))
     arch.add(
         NeuralField(
             location,
@@ -311,8 +318,13 @@ def build_relations(
     edge = arch.add(ExternalInput(prefix + "table_edge", grid.shape))
     edge.value = edge_nearness(grid, p.edge_sigma)
     arch.connect(edge, location, StaticGain(-p.edge_inhibition))
-    arch.connect(location, cos, Projection((None, None), (), "max"), StaticGain(p.cos_gain))
+    # the CoS reads the peak blurred: a crossing by a hair (one sample) is not yet a place
+    peak_size = Convolution(GaussKernel(1.0, sigmas=(p.cos_sigma / grid.resolution,) * 2))
+    arch.connect(
+        location, cos, peak_size, Projection((None, None), (), "max"), StaticGain(p.cos_gain)
+    )
     arch.connect(cos, failure, StaticGain(-p.failure_cos_inhibition))
+    arch.connect(urgency, location, Projection((), grid.shape), StaticGain(p.urgency_boost))
     weights = p.template_gain * templates.reshape(count, -1).T
     inputs = {
         "relation": InputPort(
@@ -328,6 +340,7 @@ def build_relations(
             location, couplings=(Projection((), grid.shape), StaticGain(p.boost_gain)), shape=()
         ),
         "searching": InputPort(failure, couplings=(StaticGain(p.failure_gain),), shape=()),
+        "urgency": InputPort(urgency, couplings=(StaticGain(p.urgency_gain),), shape=()),
     }
     outputs = {
         "location": OutputPort(location, shape=grid.shape),
