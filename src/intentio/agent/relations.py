@@ -33,9 +33,10 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
     (input ``boost``, 0-D). The transform alone stays below threshold; with the boost one
     peak forms.
 ``cos`` (node)
-    On while ``location`` holds a peak (its output blurred, so it must cover a few cm^2). Meant to gate the index-memory write of the
-    relational object (``gate`` = cos, ``location`` = location, ``index`` = its object index)
-    and to be that object's match for the conceptual structure.
+    On while ``location`` holds a peak (its output blurred, so it must cover a few cm^2).
+    Meant to gate the index-memory write of the relational object (``gate`` = cos,
+    ``location`` = location, ``index`` = its object index) and to be that object's match for
+    the conceptual structure.
 ``failure`` (node, slow)
     The condition of failure: a relational location searched (input ``searching``, 0-D) for
     seconds without a CoS, so the table has no place for it now (crowded by other objects).
