@@ -323,6 +323,38 @@ def test_a_place_short_of_threshold_forms_seconds_into_the_search(urgency, fast_
     assert len(written) == 1 and np.hypot(*np.subtract(written[0], place[0])) <= 0.02
 
 
+def _peak_at_the_cos(params: RelationParameters, seed: int, backend: str) -> int:
+    """Samples of the location peak above 0.5 when the CoS crosses 0.5, on the recorded inputs
+    of layout 13 with the urgency on (the field is driven slowly through threshold)."""
+    recorded = np.load(Path(__file__).parent.parent / "data" / "layout13_relation.npz")
+    arch = Architecture(dt=DT, seed=seed, backend=backend)
+    relations = build_relations(arch, GRID, params)
+    for name, port in relations.inputs.items():
+        arch.add(ExternalInput(f"test.{name}", port.shape))
+        wire(arch, OutputPort(f"test.{name}"), port)
+    arch["test.reference"].value = recorded["reference"]
+    arch["test.occupied"].value = recorded["occupancy"]
+    select(arch, "left_of")
+    arch["test.searching"].value = arch["test.urgency"].value = 1.0
+    cos = arch[relations.outputs["cos"].element]
+    while arch.time < 5000.0 and cos.output <= 0.5:
+        arch.run(duration=DT)
+    assert cos.output > 0.5
+    return int((arch[relations.outputs["location"].element].output > 0.5).sum())
+
+
+def test_the_cos_waits_for_a_peak_not_a_crossing_by_a_hair(fast_backend):
+    """The CoS on the location's largest output (gain 7, as before) fired with as few as two
+    samples above threshold (layout 5: the written spot was too small for index memory to
+    hold); read through the blur it waits until the peak covers a dozen samples or more."""
+    seeds = range(1, 5)
+    blurred = [_peak_at_the_cos(PARAMS, s, fast_backend) for s in seeds]
+    on_the_max = RelationParameters(cos_sigma=0.0, cos_gain=7.0)
+    hair = [_peak_at_the_cos(on_the_max, s, fast_backend) for s in seeds]
+    assert min(blurred) >= 12, blurred
+    assert min(hair) < 8, hair
+
+
 # -- the full chain with the index memory ----------------------------------------------------
 def test_relational_location_is_written_into_index_memory(fast_backend):
     """The plate's location is written into slice 1; recalled through the ``relation`` reader
