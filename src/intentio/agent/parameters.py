@@ -376,11 +376,10 @@ class RelationParameters:
     failure_gain: float = 6.0
     failure_cos_inhibition: float = 10.0
     # -- urgency: a boost that grows while the search lasts (logistic node, -5 + 8 x searching,
-    # tau 1.5 s): +0.14 at 0.5 s (the usual CoS), +0.5 at 1.2 s, +1.4 at 3 s. A place at the
+    # tau 1.5 s): +0.09 at 0.5 s (the usual CoS), +0.5 at 1.2 s, +1.3 at 3 s. A place at the
     # window's rim held the location field 0.3-0.6 short of threshold for the whole 7.2 s
-    # (layout 13 of the trials: both relational actions put off), and one that crossed by a
-    # hair (max -0.03 for a second) fired the CoS with a peak too small for index memory to
-    # hold (layout 5: the Place reached for nothing)
+    # (layout 13 of the trials: both relational actions put off), another sat at -0.03 for a
+    # second (layout 5); with the urgency both form 1-2 s into the search
     urgency_tau: float = 1500.0
     urgency_gain: float = 8.0
     urgency_beta: float = 1.0

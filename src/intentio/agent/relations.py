@@ -44,8 +44,8 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
 ``urgency`` (node, graded)
     Driven by the same search (input ``urgency``), it rises over a second or two and adds a
     growing boost to ``location``: a place that the transform leaves just short of threshold
-    (at the window's rim, beside an object or the edge) forms a peak seconds into the search,
-    and a crossing by a hair becomes a full peak before the CoS writes it.
+    (at the window's rim, beside an object or the edge) forms a peak a second or two into the
+    search, before the condition of failure gives the place up.
 
 Wire ``occupied`` from the objects on the table (in the agent: perception's last view), not
 from index memory's relational slices: the written location would then inhibit itself.
