@@ -135,9 +135,9 @@ def disc(xy, radius: float) -> np.ndarray:
     return (np.hypot(rows - r, cols - c) <= radius / GRID.resolution).astype(float)
 
 
-def scripted(backend: str, seed: int = 1, prefix: str = "relations."):
+def scripted(backend: str, seed: int = 1, prefix: str = "relations.", params=PARAMS):
     arch = Architecture(dt=DT, seed=seed, backend=backend)
-    relations = build_relations(arch, GRID, PARAMS, prefix=prefix)
+    relations = build_relations(arch, GRID, params, prefix=prefix)
     for name, port in relations.inputs.items():
         arch.add(ExternalInput(f"test.{name}", port.shape))
         wire(arch, OutputPort(f"test.{name}"), port)
@@ -279,6 +279,19 @@ def test_two_instances_coexist_under_their_prefixes(fast_backend):
     assert max(float(e.output.max()) for e in fields) < 0.5  # nothing without input
 
 
+def search_the_recorded_place(arch, urgency: bool) -> dict:
+    """Set the relation inputs recorded in layout 13 of the trials (left of the green plate)
+    and search the place; returns the recording."""
+    recorded = np.load(Path(__file__).parent.parent / "data" / "layout13_relation.npz")
+    # the occupancy field's recorded output is its own input where no reference cancels it
+    arch["test.reference"].value = recorded["reference"]
+    arch["test.occupied"].value = recorded["occupancy"]
+    select(arch, "left_of")
+    arch["test.searching"].value = 1.0
+    arch["test.urgency"].value = 1.0 if urgency else 0.0
+    return recorded
+
+
 @pytest.mark.parametrize("urgency", [False, True], ids=["without urgency", "with urgency"])
 def test_a_place_short_of_threshold_forms_seconds_into_the_search(urgency, fast_backend):
     """The relation inputs recorded while layout 13 of the trials searched a place left of the
@@ -286,19 +299,13 @@ def test_a_place_short_of_threshold_forms_seconds_into_the_search(urgency, fast_
     objects round it leave only the window's rim, 0.3-0.6 below threshold (the recorded
     search gave up after 7.2 s). The urgency's growing boost forms the peak a second or two
     into the search; index memory holds what the CoS writes."""
-    recorded = np.load(Path(__file__).parent.parent / "data" / "layout13_relation.npz")
     arch, relations = scripted(fast_backend)
     memory = build_index_memory(arch, GRID, 2)
     arch.add(ExternalInput("test.index", (2,)))
     wire(arch, OutputPort("test.index"), memory.inputs["index"])
     wire(arch, relations.outputs["location"], memory.inputs["location"])
     wire(arch, relations.outputs["cos"], memory.inputs["gate"])
-    # the occupancy field's recorded output is its own input where no reference cancels it
-    arch["test.reference"].value = recorded["reference"]
-    arch["test.occupied"].value = recorded["occupancy"]
-    select(arch, "left_of")
-    arch["test.searching"].value = 1.0
-    arch["test.urgency"].value = 1.0 if urgency else 0.0
+    recorded = search_the_recorded_place(arch, urgency)
     arch["test.index"].value = np.array([1.0, 0.0])
     cos = arch[relations.outputs["cos"].element]
     found = None
@@ -326,16 +333,8 @@ def test_a_place_short_of_threshold_forms_seconds_into_the_search(urgency, fast_
 def _peak_at_the_cos(params: RelationParameters, seed: int, backend: str) -> int:
     """Samples of the location peak above 0.5 when the CoS crosses 0.5, on the recorded inputs
     of layout 13 with the urgency on (the field is driven slowly through threshold)."""
-    recorded = np.load(Path(__file__).parent.parent / "data" / "layout13_relation.npz")
-    arch = Architecture(dt=DT, seed=seed, backend=backend)
-    relations = build_relations(arch, GRID, params)
-    for name, port in relations.inputs.items():
-        arch.add(ExternalInput(f"test.{name}", port.shape))
-        wire(arch, OutputPort(f"test.{name}"), port)
-    arch["test.reference"].value = recorded["reference"]
-    arch["test.occupied"].value = recorded["occupancy"]
-    select(arch, "left_of")
-    arch["test.searching"].value = arch["test.urgency"].value = 1.0
+    arch, relations = scripted(backend, seed=seed, params=params)
+    search_the_recorded_place(arch, urgency=True)
     cos = arch[relations.outputs["cos"].element]
     while arch.time < 5000.0 and cos.output <= 0.5:
         arch.run(duration=DT)
