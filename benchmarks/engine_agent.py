@@ -65,7 +65,7 @@ def main() -> None:
 
     opcode_name = {getattr(numba_kernels, name): name for name in OPCODES}
     saved = st.M.copy()
-    noise = st.noise_buffer[:1]
+    noise = st.noise_buffers[0][:1]
     per_kind: dict[str, list[float]] = defaultdict(lambda: [0.0, 0])
     for k in range(len(st.ops)):
         ops, fops = st.ops[k : k + 1], st.fops[k : k + 1]
@@ -98,7 +98,7 @@ def main() -> None:
         kinds = "+".join(type(k).__name__ for k in c.couplings)
         rows.append((f"{c.source.name} -> {c.target.name} ({kinds})", cpu_ms(closure, args.reps)))
     st.M[:] = saved
-    rows.append(("noise draw", cpu_ms(lambda: arch.noise.fill(st.noise_buffer[:1]), args.reps)))
+    rows.append(("noise draw", cpu_ms(lambda: arch.noise.fill(st.noise_buffers[0][:1]), args.reps)))
     rows.append(("interpreter, one whole step", cpu_ms(lambda: st._interpret(noise, 1), args.reps)))
     st.M[:] = saved
     rows.append(("numpy phase, one whole step", cpu_ms(st._numpy_phase, args.reps)))

@@ -1,7 +1,8 @@
 """Noise benchmarks: the normal generator alone, and the public design (100 independent 1-D
 fields of 100 samples) with noise on and off, on both backends.
 
-Run: ``python benchmarks/engine_noise.py [--quick]``. Prints Markdown tables. One thread.
+Run: ``python benchmarks/engine_noise.py [--quick]``. Prints Markdown tables. Wall time: the
+stream draws large blocks and the steppers draw the next block's noise on a second thread.
 The machine is shared: the table also reports numpy's own generator measured in the same run,
 so ratios stay meaningful when the absolute numbers suffer from other jobs.
 """
@@ -36,9 +37,17 @@ def generator_table(repeats: int) -> None:
     print("|---|---:|---:|")
     sfc64 = np.random.Generator(np.random.SFC64(0))
     pcg64 = np.random.Generator(np.random.PCG64(0))
+    one_thread = None
+    if numba_available():
+        stream = NormalStream(0)
+
+        def one_thread(out, stream=stream):  # the kernel alone, never split between threads
+            stream._kernel(stream.key, np.uint64(0), out, *stream._tables)
+
     rows = [
+        ("intentio numba kernel, one thread", one_thread),
         (
-            "intentio NormalStream (numba kernel)",
+            "intentio NormalStream.fill (numba; from 65,536 samples half on the helper thread)",
             NormalStream(0).fill if numba_available() else None,
         ),
         ("intentio NormalStream (numpy code, no numba)", NormalStream(0, use_numba=False).fill),

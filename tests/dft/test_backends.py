@@ -280,3 +280,61 @@ def test_the_interpreters_logistic_matches_scipy_to_a_few_ulp():
     assert np.max(np.abs(fast - exact)[normal] / exact[normal]) < 1e-15
     assert np.all(np.abs(fast - exact)[~normal] < 1e-300)
     assert fast[-3] < 1e-300 and fast[-2] == 1.0
+
+
+def noisy_lines(seed: int = 3) -> Architecture:
+    arch = Architecture(dt=1.0, seed=seed, backend="numba")
+    for i in range(12):
+        field = arch.add(
+            NeuralField(
+                f"line{i}",
+                sizes=(300,),
+                tau=20.0,
+                input_noise_gain=1.0,
+                lateral_kernels=[GaussKernel(6.0, sigmas=(3.0,))],
+            )
+        )
+        cue = GaussInput(f"cue{i}", sizes=(300,), amplitude=5.0, centers=(20 * i,), sigmas=(4,))
+        arch.add(cue) >> field
+    return arch
+
+
+def test_noise_drawn_ahead_on_the_helper_thread_is_the_noise_drawn_in_turn():
+    """One long run (each block's noise drawn on the helper while the block before runs; blocks
+    cut by a recorder) ends in exactly the state of single steps."""
+    ahead, in_turn = noisy_lines(), noisy_lines()
+    rec = Recorder(ahead, ["line3"], interval=5.0)
+    ahead.run(steps=57)
+    assert len(ahead._stepper._block_sizes(57)) > 2  # several blocks, so some drawn ahead
+    for _ in range(57):
+        in_turn.run(steps=1)
+    for a, b in zip(ahead, in_turn):
+        np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
+    assert ahead.noise.position == in_turn.noise.position == 57 * 12 * 300
+    assert len(rec.recording().times) == 57 // 5 + 1
+
+
+def test_a_run_stopped_by_an_error_leaves_the_stream_where_its_steps_ended(monkeypatch):
+    arch = noisy_lines()
+    arch.run(steps=1)
+    stepper = arch._stepper
+    calls = {"n": 0}
+    interpret = stepper._interpret
+
+    def failing(noise, steps):
+        calls["n"] += 1
+        if calls["n"] == 2:  # the second block: its noise drawn, the third's being drawn
+            raise KeyboardInterrupt
+        interpret(noise, steps)
+
+    monkeypatch.setattr(stepper, "_interpret", failing)
+    assert len(stepper._block_sizes(120)) >= 3
+    with pytest.raises(KeyboardInterrupt):
+        arch.run(steps=120)
+    assert arch.noise.position == arch.step_count * 12 * 300  # drawn, not used: given back
+    monkeypatch.setattr(stepper, "_interpret", interpret)
+    arch.run(steps=60)
+    reference = noisy_lines()
+    reference.run(steps=arch.step_count)
+    for a, b in zip(reference, arch):
+        np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)

@@ -104,3 +104,19 @@ def test_noise_of_fields_and_steps_is_independent():
     assert abs(np.corrcoef(a, b)[0, 1]) < 5 / math.sqrt(a.size)
     assert abs(np.corrcoef(increments[:-1].ravel(), increments[1:].ravel())[0, 1]) < 0.01
     assert abs(np.corrcoef(increments[:, :-1].ravel(), increments[:, 1:].ravel())[0, 1]) < 0.01
+
+
+def test_drawing_ahead_and_in_halves_gives_the_stream_in_order():
+    """``fill_ahead`` (the helper thread) and a large ``fill`` (half of it on the helper) give
+    the samples that one draw in turn gives, and later draws follow them."""
+    if not numba_available():
+        pytest.skip("numba is not installed")
+    whole = NormalStream(11, use_numba=False).fill(np.empty(400_000))
+    stream = NormalStream(11)
+    first = np.empty(1_000)
+    wait = stream.fill_ahead(first)
+    assert stream.position == 1_000  # moved on at once: the next draw follows
+    large = stream.fill(np.empty(300_000))  # >= SPLIT_FILL: two halves, two threads
+    wait()
+    rest = stream.fill(np.empty(99_000))
+    np.testing.assert_array_equal(np.concatenate([first, large, rest]), whole)

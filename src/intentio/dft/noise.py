@@ -16,6 +16,9 @@ flip a wedge test exactly on its boundary), so both backends agree to rounding e
 from __future__ import annotations
 
 import math
+import threading
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -146,10 +149,31 @@ def _slow_numpy(key, n, x, layer, negative) -> np.ndarray:
     return result
 
 
+SPLIT_FILL = 1 << 16  # from this many samples on, ``fill`` draws half of them on the helper
+
+_helper: ThreadPoolExecutor | None = None
+_helper_lock = threading.Lock()
+
+
+def helper_thread() -> ThreadPoolExecutor:
+    """The one thread that draws samples beside the caller (the numba kernel releases the GIL:
+    a counter-based stream can be cut anywhere, so the other core can draw ahead)."""
+    global _helper
+    with _helper_lock:
+        if _helper is None:
+            _helper = ThreadPoolExecutor(1, thread_name_prefix="intentio-noise")
+        return _helper
+
+
+def _nothing() -> None:
+    return None
+
+
 class NormalStream:
     """A seeded stream of standard normal samples; ``fill(out)`` writes the next ``out.size``
     of them. The numba kernel is used when numba is installed, numpy otherwise; both give the
-    same samples. ``reset()`` starts over."""
+    same samples. ``reset()`` starts over. ``fill_ahead(out)`` draws the next samples on a
+    helper thread while the caller goes on; every way of drawing gives the same samples."""
 
     def __init__(self, seed: int | None, use_numba: bool | None = None) -> None:
         self.key = seed_key(seed)
@@ -170,10 +194,34 @@ class NormalStream:
         self.position = 0
 
     def fill(self, out: np.ndarray) -> np.ndarray:
-        """The next ``out.size`` samples into the C-contiguous float64 array ``out``."""
-        if self._kernel is not None:
-            self._kernel(self.key, np.uint64(self.position), out.reshape(-1), *self._tables)
-        else:
+        """The next ``out.size`` samples into the C-contiguous float64 array ``out`` (large
+        blocks: half on the helper thread, as the two halves do not depend on each other)."""
+        flat = out.reshape(-1)
+        if self._kernel is None:
             fill_numpy(self.key, self.position, out)
-        self.position += out.size
+        elif flat.size >= SPLIT_FILL:
+            half = flat.size // 2
+            second = self._on_helper(self.position + half, flat[half:])
+            self._kernel(self.key, np.uint64(self.position), flat[:half], *self._tables)
+            second()
+        else:
+            self._kernel(self.key, np.uint64(self.position), flat, *self._tables)
+        self.position += flat.size
         return out
+
+    def fill_ahead(self, out: np.ndarray) -> Callable[[], None]:
+        """Start drawing the next ``out.size`` samples into ``out`` on the helper thread and
+        return the function that waits for them; ``out`` must not be touched before that.
+        The position moves on at once, so later draws follow these. Without numba the
+        samples are drawn at once."""
+        if self._kernel is None:
+            self.fill(out)
+            return _nothing
+        wait = self._on_helper(self.position, out.reshape(-1))
+        self.position += out.size
+        return wait
+
+    def _on_helper(self, start: int, flat: np.ndarray) -> Callable[[], None]:
+        """Draw samples ``start ..`` into the 1-D ``flat`` on the helper thread."""
+        job = helper_thread().submit(self._kernel, self.key, np.uint64(start), flat, *self._tables)
+        return job.result

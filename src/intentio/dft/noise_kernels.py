@@ -36,7 +36,7 @@ def _uniform(bits):
     return float((bits >> SHIFT_POSITION) + ONE) * U53
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _slow(key, n, bits, k_table, w_table, f_table):
     extra = np.uint64(0)
     while True:
@@ -77,7 +77,7 @@ def _fast(bits, signed_w, signed_k):
     return float(position) * signed_w[index], position >= signed_k[index]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def fill_kernel(key, start, out, k_table, w_table, f_table, signed_w, signed_k):
     """Samples ``start .. start + out.size - 1`` into the 1-D array ``out`` (``k_table`` as
     int64; ``signed_w``/``signed_k`` from :data:`intentio.dft.noise.SIGNED_W`/``SIGNED_K``)."""

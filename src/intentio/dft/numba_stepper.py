@@ -46,7 +46,8 @@ if TYPE_CHECKING:
 
 # couplings the interpreter runs; any other (convolutions, resizing, slicing...) is numpy code
 INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
-BLOCK = 64  # steps whose noise is drawn at once
+BLOCK = 64  # at most this many steps' noise is drawn at once
+NOISE_BLOCK_SAMPLES = 1 << 17
 
 
 def stacked_form(operator: ConvolutionOperator, count: int):
@@ -380,9 +381,12 @@ class NumbaStepper:
             for step in self.processing_steps
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
-        # noise rows for a block of steps, drawn at once (kept within ~L2 size)
-        rows = max(1, min(BLOCK, 32768 // max(1, self.noise_size)))
-        self.noise_buffer = np.empty((rows, max(1, self.noise_size)))
+        # noise rows for a block of steps, drawn at once; two buffers of ~1 MB: the steps read
+        # one while the helper thread draws into the other (handing a block to the helper costs
+        # ~50 us on a virtual machine, so blocks are long; 16-64 rows measured ~5 % faster than
+        # 3 on 100 x 1-D(100))
+        rows = max(1, min(BLOCK, NOISE_BLOCK_SAMPLES // max(1, self.noise_size)))
+        self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(2)]
 
     # -- translation helpers ---------------------------------------------------------------
     def program_constants(self, connections) -> None:
@@ -593,28 +597,57 @@ class NumbaStepper:
 
     # -- running ---------------------------------------------------------------------------
     def run(self, steps: int) -> None:
-        """Advance the architecture by ``steps`` Euler steps."""
+        """Advance the architecture by ``steps`` Euler steps. The noise of the next block of
+        steps is drawn on the helper thread while this block runs (the other core is otherwise
+        idle: BLAS is pinned to one thread); the samples are the same as drawn in turn."""
         arch = self.architecture
         recorders = arch._recorders
         for recorder in recorders:
             recorder.begin()
-        done = 0
-        while done < steps:
-            block = min(len(self.noise_buffer), steps - done)
-            for r in recorders:  # end blocks where a recorder captures
-                block = min(block, r.every - arch.step_count % r.every)
-            noise = self.noise_buffer[:block]
-            if self.noise_size:
-                arch.noise.fill(noise)
-            if self.per_step:
-                for i in range(block):
-                    self._numpy_phase()
-                    self._interpret(noise[i : i + 1], 1)
-            else:
-                self._interpret(noise, block)
-            done += block
-            for recorder in recorders:
-                recorder.after_step()
+        blocks = self._block_sizes(steps)
+        stream = arch.noise if self.noise_size else None
+        first_step, first_sample = arch.step_count, arch.noise.position
+        waiting = None  # waits for the block drawn ahead
+        try:
+            for i, block in enumerate(blocks):
+                noise = self.noise_buffers[i % 2][:block]
+                if stream is not None:
+                    if waiting is not None:
+                        waiting()
+                        waiting = None
+                    else:
+                        stream.fill(noise)
+                    if i + 1 < len(blocks):
+                        upcoming = self.noise_buffers[(i + 1) % 2][: blocks[i + 1]]
+                        waiting = stream.fill_ahead(upcoming)
+                if self.per_step:
+                    for row in range(block):
+                        self._numpy_phase()
+                        self._interpret(noise[row : row + 1], 1)
+                else:
+                    self._interpret(noise, block)
+                for recorder in recorders:
+                    recorder.after_step()
+        finally:  # stopped early (an error, Ctrl-C): the stream ends where the steps ended
+            if waiting is not None:
+                waiting()
+            if stream is not None:
+                stream.position = first_sample + (arch.step_count - first_step) * self.noise_size
+
+    def _block_sizes(self, steps: int) -> list[int]:
+        """The blocks of steps whose noise is drawn at once; a block ends where a recorder
+        captures."""
+        recorders = self.architecture._recorders
+        rows = len(self.noise_buffers[0])
+        count, sizes = self.architecture.step_count, []
+        while steps > 0:
+            block = min(rows, steps)
+            for r in recorders:
+                block = min(block, r.every - count % r.every)
+            sizes.append(block)
+            steps -= block
+            count += block
+        return sizes
 
     def _interpret(self, noise: np.ndarray, steps: int) -> None:
         from .numba_kernels import run_program
