@@ -71,8 +71,8 @@ def generator_table(repeats: int) -> None:
 
 
 def cpu_rate(arch, steps: int, repeats: int) -> tuple[float, float]:
-    """Median steps per wall second and per CPU second (this process only: the second is
-    what an idle machine gives when other jobs share the cores)."""
+    """Median steps per wall second and per CPU second of this process (its threads summed:
+    with noise the helper thread draws beside the steps, so read the wall figure)."""
     arch.run(steps=10)
     wall, cpu = [], []
     for _ in range(repeats):
