@@ -120,3 +120,27 @@ def test_drawing_ahead_and_in_halves_gives_the_stream_in_order():
     wait()
     rest = stream.fill(np.empty(99_000))
     np.testing.assert_array_equal(np.concatenate([first, large, rest]), whole)
+
+
+def _draw_in_child(queue) -> None:
+    queue.put(NormalStream(11).fill(np.empty(200_000))[-5:])
+
+
+def test_a_forked_child_draws_on_a_helper_of_its_own():
+    """The parent's helper thread does not survive a fork; a child's large fill (half on the
+    helper) must not wait for it for ever."""
+    if not numba_available():
+        pytest.skip("numba is not installed")
+    import multiprocessing
+
+    NormalStream(11).fill(np.empty(200_000))  # the parent's helper is running
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    child = context.Process(target=_draw_in_child, args=(queue,))
+    child.start()
+    tail = queue.get(timeout=120)
+    child.join(timeout=60)
+    assert child.exitcode == 0
+    np.testing.assert_array_equal(
+        tail, NormalStream(11, use_numba=False).fill(np.empty(200_000))[-5:]
+    )

@@ -16,6 +16,7 @@ flip a wedge test exactly on its boundary), so both backends agree to rounding e
 from __future__ import annotations
 
 import math
+import os
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -152,16 +153,19 @@ def _slow_numpy(key, n, x, layer, negative) -> np.ndarray:
 SPLIT_FILL = 1 << 16  # from this many samples on, ``fill`` draws half of them on the helper
 
 _helper: ThreadPoolExecutor | None = None
+_helper_pid = 0
 _helper_lock = threading.Lock()
 
 
 def helper_thread() -> ThreadPoolExecutor:
     """The one thread that draws samples beside the caller (the numba kernel releases the GIL:
-    a counter-based stream can be cut anywhere, so the other core can draw ahead)."""
-    global _helper
+    a counter-based stream can be cut anywhere, so the other core can draw ahead). A forked
+    child gets its own: the parent's thread does not exist there, and its jobs would never run."""
+    global _helper, _helper_pid
     with _helper_lock:
-        if _helper is None:
+        if _helper is None or _helper_pid != os.getpid():
             _helper = ThreadPoolExecutor(1, thread_name_prefix="intentio-noise")
+            _helper_pid = os.getpid()
         return _helper
 
 
