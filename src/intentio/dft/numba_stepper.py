@@ -47,7 +47,7 @@ if TYPE_CHECKING:
 # couplings the interpreter runs; any other (convolutions, resizing, slicing...) is numpy code
 INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
 BLOCK = 64  # at most this many steps' noise is drawn at once
-NOISE_BLOCK_SAMPLES = 1 << 17
+NOISE_BLOCK_SAMPLES = 1 << 17  # samples per noise buffer (1 MB), at least one step's
 
 
 def stacked_form(operator: ConvolutionOperator, count: int):
@@ -383,8 +383,8 @@ class NumbaStepper:
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
         # noise rows for a block of steps, drawn at once; two buffers of ~1 MB: the steps read
         # one while the helper thread draws into the other (handing a block to the helper costs
-        # ~50 us on a virtual machine, so blocks are long; 16-64 rows measured ~5 % faster than
-        # 3 on 100 x 1-D(100))
+        # 40-100 us on a virtual machine, so blocks are long: on 100 x 1-D(100), blocks of 16-64
+        # steps gave 5,500-5,600 steps/s in one session, blocks of 3 gave 4,700)
         rows = max(1, min(BLOCK, NOISE_BLOCK_SAMPLES // max(1, self.noise_size)))
         self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(2)]
 
