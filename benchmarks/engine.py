@@ -32,7 +32,9 @@ def timed_run(arch: Architecture, steps: int, repeats: int) -> float:
 
 
 def independent_fields(count: int, size: int, regime: str, noise: float) -> Architecture:
-    arch = Architecture(dt=1.0, seed=0)
+    """The public design on one thread (``benchmarks/engine_noise.py`` also shares the fields
+    out between the cores)."""
+    arch = Architecture(dt=1.0, seed=0, threads=1)
     for i in range(count):
         field = arch.add(regime_field(f"field{i}", regime, size=size, noise=noise))
         for j, (centre, amplitude) in enumerate(stimuli_for(regime, size)):

@@ -47,7 +47,7 @@ def generator_table(repeats: int) -> None:
     rows = [
         ("intentio numba kernel, one thread", one_thread),
         (
-            "intentio NormalStream.fill (numba; from 65,536 samples half on the helper thread)",
+            "intentio NormalStream.fill (numba; from 65,536 samples half on a worker thread)",
             NormalStream(0).fill if numba_available() else None,
         ),
         ("intentio NormalStream (numpy code, no numba)", NormalStream(0, use_numba=False).fill),
@@ -72,7 +72,7 @@ def generator_table(repeats: int) -> None:
 
 def cpu_rate(arch, steps: int, repeats: int) -> tuple[float, float]:
     """Median steps per wall second and per CPU second of this process (its threads summed:
-    with noise the helper thread draws beside the steps, so read the wall figure)."""
+    worker threads draw noise or step fields beside the caller, so read the wall figure)."""
     arch.run(steps=10)
     wall, cpu = [], []
     for _ in range(repeats):
@@ -87,20 +87,22 @@ def design_table(steps: int, repeats: int) -> None:
     from benchmarks_engine import independent_fields
 
     print(f"## 100 independent 1-D fields of 100 (detection), {steps} steps, median of {repeats}\n")
-    print("| noise gain | numpy steps/s (wall / CPU) | numba steps/s (wall / CPU) |")
-    print("|---:|---:|---:|")
+    print(
+        "| noise gain | numpy | numba, one thread | numba, the fields shared out between threads |"
+    )
+    print("|---:|---:|---:|---:|")
     for noise in (0.0, 0.1, 1.0):
         cells = []
-        for backend in ("numpy", "numba"):
+        for backend, threads in (("numpy", 1), ("numba", 1), ("numba", None)):
             if backend == "numba" and not numba_available():
                 cells.append("n/a")
                 continue
             arch = independent_fields(100, 100, "detection", noise)
-            arch.backend = backend
+            arch.backend, arch.threads = backend, threads
             wall, cpu = cpu_rate(arch, steps, repeats)
             cells.append(f"{wall:,.0f} / {cpu:,.0f}")
-        print(f"| {noise} | {cells[0]} | {cells[1]} |")
-    print()
+        print(f"| {noise} | {' | '.join(cells)} |")
+    print("\n(steps per wall second / per CPU second of the process, all its threads summed)\n")
 
 
 def main() -> None:

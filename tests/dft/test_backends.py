@@ -282,8 +282,9 @@ def test_the_interpreters_logistic_matches_scipy_to_a_few_ulp():
     assert fast[-3] < 1e-300 and fast[-2] == 1.0
 
 
-def noisy_lines(seed: int = 3) -> Architecture:
-    arch = Architecture(dt=1.0, seed=seed, backend="numba")
+def noisy_lines(seed: int = 3, threads: int | None = 1) -> Architecture:
+    """Twelve independent noisy fields (``threads=None``: on both cores as two parts)."""
+    arch = Architecture(dt=1.0, seed=seed, backend="numba", threads=threads)
     for i in range(12):
         field = arch.add(
             NeuralField(
@@ -314,27 +315,29 @@ def test_noise_drawn_ahead_on_the_helper_thread_is_the_noise_drawn_in_turn():
     assert len(rec.recording().times) == 57 // 5 + 1
 
 
-def test_a_run_stopped_by_an_error_leaves_the_stream_where_its_steps_ended(monkeypatch):
-    arch = noisy_lines()
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_run_stopped_by_an_error_leaves_the_stream_where_its_steps_ended(monkeypatch, threads):
+    arch = noisy_lines(threads=threads)
     arch.run(steps=1)
     stepper = arch._stepper
+    assert stepper.parts == threads
     calls = {"n": 0}
     interpret = stepper._interpret
 
-    def failing(noise, steps):
+    def failing(noise, steps, **draw):
         calls["n"] += 1
         if calls["n"] == 2:  # the second block: its noise drawn, the third's being drawn
             raise KeyboardInterrupt
-        interpret(noise, steps)
+        interpret(noise, steps, **draw)
 
     monkeypatch.setattr(stepper, "_interpret", failing)
-    assert len(stepper._block_sizes(120)) >= 3
+    assert len(stepper._block_sizes(200)) >= 3
     with pytest.raises(KeyboardInterrupt):
-        arch.run(steps=120)
+        arch.run(steps=200)
     assert arch.noise.position == arch.step_count * 12 * 300  # drawn, not used: given back
     monkeypatch.setattr(stepper, "_interpret", interpret)
     arch.run(steps=60)
-    reference = noisy_lines()
+    reference = noisy_lines(threads=1)
     reference.run(steps=arch.step_count)
     for a, b in zip(reference, arch):
         np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)

@@ -107,7 +107,7 @@ def test_noise_of_fields_and_steps_is_independent():
 
 
 def test_drawing_ahead_and_in_halves_gives_the_stream_in_order():
-    """``fill_ahead`` (the helper thread) and a large ``fill`` (half of it on the helper) give
+    """``fill_ahead`` (a worker thread) and a large ``fill`` (half of it on a worker) give
     the samples that one draw in turn gives, and later draws follow them."""
     if not numba_available():
         pytest.skip("numba is not installed")
@@ -120,6 +120,23 @@ def test_drawing_ahead_and_in_halves_gives_the_stream_in_order():
     wait()
     rest = stream.fill(np.empty(99_000))
     np.testing.assert_array_equal(np.concatenate([first, large, rest]), whole)
+
+
+@pytest.mark.parametrize("use_numba", [True, False])
+def test_columns_drawn_apart_are_the_columns_of_the_whole_block(use_numba):
+    """Threads that each draw their own columns of a block of noise rows together draw the
+    block one fill gives, and the stream does not move."""
+    if use_numba and not numba_available():
+        pytest.skip("numba is not installed")
+    whole = NormalStream(4, use_numba=use_numba)
+    whole.position = 1_000
+    expected = whole.fill(np.empty((5, 37)))
+    apart, out = NormalStream(4, use_numba=use_numba), np.full((5, 37), np.nan)
+    apart.fill_columns(1_000, out, np.array([[0, 10], [20, 5]]))
+    assert np.isnan(out[:, 10:20]).all() and np.isnan(out[:, 25:]).all()
+    apart.fill_columns(1_000, out, np.array([[10, 10], [25, 12]]))
+    np.testing.assert_array_equal(out, expected)
+    assert apart.position == 0
 
 
 def _draw_in_child(queue) -> None:

@@ -74,6 +74,9 @@ class Architecture:
     drives all noise, so the same ``seed`` gives the same run, bit for bit, on both backends.
     Parameters of any element or coupling may be changed between ``run()`` calls; the
     architecture recompiles and keeps its state.
+
+    ``threads``: how many threads the numba backend may step independent sub-networks on
+    (None: every usable core); the result does not depend on it.
     """
 
     def __init__(
@@ -84,6 +87,7 @@ class Architecture:
         backend: str | None = None,
         blas_threads: int | None = 1,
         memory_limit: float | None = None,
+        threads: int | None = None,
     ) -> None:
         if not (isinstance(dt, (int, float, np.number)) and math.isfinite(dt) and dt > 0):
             raise ParameterError(f"Architecture: dt must be a finite number > 0 ms, got {dt!r}")
@@ -93,6 +97,7 @@ class Architecture:
         self.seed = check_seed(seed)
         self.memory_limit = memory_limit  # bytes; None: see intentio.dft.budget
         self.blas_threads = blas_threads
+        self.threads = threads
         self._elements: dict[str, Element] = {}
         self.metadata: dict[str, object] = {}  # free-form facts, e.g. where a file came from
         self._connections: list[Connection] = []
@@ -241,6 +246,20 @@ class Architecture:
             if self.dtype != np.float64:
                 raise ParameterError("the numba backend runs float64 only; use dtype=float64")
         self._backend = value
+        self._structure_changed = True
+
+    @property
+    def threads(self) -> int | None:
+        """Threads for independent sub-networks on the numba backend (None: every core)."""
+        return self._threads
+
+    @threads.setter
+    def threads(self, value: int | None) -> None:
+        if value is not None and not (isinstance(value, (int, np.integer)) and value >= 1):
+            raise ParameterError(
+                f"Architecture: threads must be a whole number >= 1 or None, got {value!r}"
+            )
+        self._threads = None if value is None else int(value)
         self._structure_changed = True
 
     @property

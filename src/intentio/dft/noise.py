@@ -16,12 +16,11 @@ flip a wedge test exactly on its boundary), so both backends agree to rounding e
 from __future__ import annotations
 
 import math
-import os
-import threading
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+
+from .workers import worker_pool
 
 LAYERS = 256
 TAIL = 3.6541528853610088  # where the base layer's tail starts (256 layers)
@@ -150,23 +149,7 @@ def _slow_numpy(key, n, x, layer, negative) -> np.ndarray:
     return result
 
 
-SPLIT_FILL = 1 << 16  # from this many samples on, ``fill`` draws half of them on the helper
-
-_helper: ThreadPoolExecutor | None = None
-_helper_pid = 0
-_helper_lock = threading.Lock()
-
-
-def helper_thread() -> ThreadPoolExecutor:
-    """The one thread that draws samples beside the caller (the numba kernel releases the GIL:
-    a counter-based stream can be cut anywhere, so the other core can draw ahead). A forked
-    child gets its own: the parent's thread does not exist there, and its jobs would never run."""
-    global _helper, _helper_pid
-    with _helper_lock:
-        if _helper is None or _helper_pid != os.getpid():
-            _helper = ThreadPoolExecutor(1, thread_name_prefix="intentio-noise")
-            _helper_pid = os.getpid()
-        return _helper
+SPLIT_FILL = 1 << 16  # from this many samples on, ``fill`` draws half of them on a worker
 
 
 def _nothing() -> None:
@@ -177,7 +160,7 @@ class NormalStream:
     """A seeded stream of standard normal samples; ``fill(out)`` writes the next ``out.size``
     of them. The numba kernel is used when numba is installed, numpy otherwise; both give the
     same samples. ``reset()`` starts over. ``fill_ahead(out)`` draws the next samples on a
-    helper thread while the caller goes on; every way of drawing gives the same samples."""
+    worker thread while the caller goes on; every way of drawing gives the same samples."""
 
     def __init__(self, seed: int | None, use_numba: bool | None = None) -> None:
         self.key = seed_key(seed)
@@ -199,13 +182,13 @@ class NormalStream:
 
     def fill(self, out: np.ndarray) -> np.ndarray:
         """The next ``out.size`` samples into the C-contiguous float64 array ``out`` (large
-        blocks: half on the helper thread, as the two halves do not depend on each other)."""
+        blocks: half on a worker thread, as the two halves do not depend on each other)."""
         flat = out.reshape(-1)
         if self._kernel is None:
             fill_numpy(self.key, self.position, out)
         elif flat.size >= SPLIT_FILL:
             half = flat.size // 2
-            second = self._on_helper(self.position + half, flat[half:])
+            second = self._on_worker(self.position + half, flat[half:])
             self._kernel(self.key, np.uint64(self.position), flat[:half], *self._tables)
             second()
         else:
@@ -214,18 +197,33 @@ class NormalStream:
         return out
 
     def fill_ahead(self, out: np.ndarray) -> Callable[[], None]:
-        """Start drawing the next ``out.size`` samples into ``out`` on the helper thread and
+        """Start drawing the next ``out.size`` samples into ``out`` on a worker thread and
         return the function that waits for them; ``out`` must not be touched before that.
         The position moves on at once, so later draws follow these. Without numba the
         samples are drawn at once."""
         if self._kernel is None:
             self.fill(out)
             return _nothing
-        wait = self._on_helper(self.position, out.reshape(-1))
+        wait = self._on_worker(self.position, out.reshape(-1))
         self.position += out.size
         return wait
 
-    def _on_helper(self, start: int, flat: np.ndarray) -> Callable[[], None]:
-        """Draw samples ``start ..`` into the 1-D ``flat`` on the helper thread."""
-        job = helper_thread().submit(self._kernel, self.key, np.uint64(start), flat, *self._tables)
+    def fill_columns(self, start: int, out: np.ndarray, columns: np.ndarray) -> None:
+        """Some columns of a block of rows drawn as one ``fill`` of the whole block from sample
+        ``start`` on would draw them, the others left as they are; ``columns`` holds one
+        ``(first column, count)`` per run. The position does not move: the caller that shares
+        a block out between threads moves it past the block once."""
+        if self._kernel is None:
+            width = out.shape[1]
+            for r in range(out.shape[0]):
+                for c, n in columns:
+                    fill_numpy(self.key, start + r * width + int(c), out[r, c : c + n])
+            return
+        from .noise_kernels import fill_columns_kernel
+
+        fill_columns_kernel(self.key, np.uint64(start), out, columns, *self._tables)
+
+    def _on_worker(self, start: int, flat: np.ndarray) -> Callable[[], None]:
+        """Draw samples ``start ..`` into the 1-D ``flat`` on a worker thread."""
+        job = worker_pool().submit(self._kernel, self.key, np.uint64(start), flat, *self._tables)
         return job.result

@@ -102,3 +102,16 @@ def fill_kernel(key, start, out, k_table, w_table, f_table, signed_w, signed_k):
         out[i], reject = _fast(bits, signed_w, signed_k)
         if reject:
             out[i] = _slow(key, start + np.uint64(i), bits, k_table, w_table, f_table)
+
+
+@njit(cache=True, nogil=True)
+def fill_columns_kernel(key, start, out, columns, k_table, w_table, f_table, signed_w, signed_k):
+    """Columns ``[c, c + n)`` (one row ``(c, n)`` of ``columns`` each) of every row ``r`` of
+    the 2-D ``out``: samples ``start + r * width + c ..``, where ``width`` is a row's length."""
+    width = out.shape[1]
+    for r in range(out.shape[0]):
+        row = out[r]
+        for s in range(columns.shape[0]):
+            c, n = columns[s, 0], columns[s, 1]
+            first = start + np.uint64(r * width + c)
+            fill_kernel(key, first, row[c : c + n], k_table, w_table, f_table, signed_w, signed_k)

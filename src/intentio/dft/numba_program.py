@@ -12,7 +12,8 @@ from .field import NeuralField
 
 
 class Program:
-    """Collects memory regions and ops while an architecture is translated."""
+    """Collects memory regions and ops while an architecture is translated; each op belongs
+    to the part (thread) that ``part`` names when it is written."""
 
     def __init__(self) -> None:
         from . import numba_kernels as kernels
@@ -26,6 +27,8 @@ class Program:
         self.idx_size = 0
         self.mats: list[np.ndarray] = []
         self.mats_size = 0
+        self.part = 0
+        self.op_parts: list[int] = []
 
     def alloc(self, n: int, value: np.ndarray | float | None = None) -> int:
         offset = self.size
@@ -51,6 +54,7 @@ class Program:
         row += [0] * (self.k.WIDTH - len(row))
         self.ops.append(row)
         self.fops.append(list(floats) + [0.0] * (4 - len(floats)))
+        self.op_parts.append(self.part)
 
     def arrays(self):
         ops = np.array(self.ops, dtype=np.int64).reshape(-1, self.k.WIDTH)
@@ -58,6 +62,12 @@ class Program:
         idx = np.concatenate(self.idx) if self.idx else np.zeros(1, np.int64)
         mats = np.concatenate(self.mats) if self.mats else np.zeros(1)
         return ops, fops, idx, mats
+
+    def part_ops(self, ops: np.ndarray, fops: np.ndarray, parts: int):
+        """``(ops, fops)`` of each part, every part's ops in the order they were written."""
+        tags = np.array(self.op_parts, dtype=np.int64)
+        return [(np.ascontiguousarray(ops[tags == j]), np.ascontiguousarray(fops[tags == j]))
+                for j in range(parts)]  # fmt: skip
 
 
 @dataclass
@@ -74,6 +84,7 @@ class Block:
     size: int  # samples per field
     operator: ConvolutionOperator | None
     big: bool  # lateral interaction computed by numpy between interpreter calls
+    part: int  # the thread that steps it
 
 
 def uniform_runs(fields, key) -> list[tuple[int, int]]:

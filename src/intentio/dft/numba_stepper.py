@@ -30,6 +30,7 @@ from .couplings import (
 from .field import NeuralField
 from .memory import Preshape
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
+from .partitions import independent_parts
 from .processing import Processing, ProcessingPlan, processing_order
 from .sigmoids import (
     AbsSigmoid,
@@ -40,6 +41,7 @@ from .sigmoids import (
 )
 from .sources import TimedBoost
 from .stepper import _group_key, _is_constant
+from .workers import usable_cores, worker_pool
 
 if TYPE_CHECKING:
     from .architecture import Architecture
@@ -48,6 +50,7 @@ if TYPE_CHECKING:
 INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
 BLOCK = 64  # at most this many steps' noise is drawn at once
 NOISE_BLOCK_SAMPLES = 1 << 17  # samples per noise buffer (1 MB), at least one step's
+PARTS_BLOCK_SAMPLES = 1 << 20  # the same with parts on threads (one buffer of up to 8 MB)
 
 
 def stacked_form(operator: ConvolutionOperator, count: int):
@@ -86,6 +89,49 @@ def interpreted_convolution(c) -> tuple[ConvolutionOperator, float] | None:
     return operator, math.prod(g.gain for g in rest)
 
 
+def lateral_operator(field: NeuralField) -> ConvolutionOperator | None:
+    """The operator of a field's lateral interaction (None without one)."""
+    if not (field.sizes and field.lateral_kernels):
+        return None
+    return ConvolutionOperator(
+        field.sizes,
+        field.lateral_kernels,
+        field.borders(),
+        field.convolution,
+        owner=f"field '{field.name}'",
+    )
+
+
+def runs_in_numpy(operator: ConvolutionOperator | None) -> bool:
+    """True for a lateral interaction the interpreter does not run: FFT-sized ones and fully
+    3-D ones stay numpy code between interpreter calls (scalar, dense and separable ones that
+    act on at most two dimensions, stacks of 2-D or 1-D convolutions, run in it with BLAS)."""
+    return operator is not None and not (
+        operator.method in ("scalar", "dense") or stacked_form(operator, 1) is not None
+    )
+
+
+def reference_groups(fields: list[NeuralField]) -> list[list[NeuralField]]:
+    """The stacks of fields of the reference stepper (same shape, sigmoid type, kernels...)."""
+    by_key: dict[tuple, list[NeuralField]] = defaultdict(list)
+    for f in fields:
+        by_key[_group_key(f)].append(f)
+    return list(by_key.values())
+
+
+def noise_layout(groups: list[list[NeuralField]]) -> tuple[dict[str, int], int]:
+    """Where each noisy field's samples sit in a step's noise row, and the row's length: stack
+    after stack of :func:`reference_groups`, as the reference stepper draws them, so both
+    backends read the same samples."""
+    offsets, column = {}, 0
+    for group in groups:
+        if group[0].input_noise_gain > 0:
+            for f in group:
+                offsets[f.name] = column
+                column += int(np.prod(f.sizes))
+    return offsets, column
+
+
 def numba_available() -> bool:
     """True when numba can be imported."""
     try:
@@ -105,11 +151,7 @@ class NumbaStepper:
         self.p = Program()
         dt = architecture.dt
         elements = list(architecture.elements.values())
-        by_key: dict[tuple, list[NeuralField]] = defaultdict(list)
-        for e in elements:
-            if isinstance(e, NeuralField):
-                by_key[_group_key(e)].append(e)
-        self.groups = list(by_key.values())
+        fields = [e for e in elements if isinstance(e, NeuralField)]
         connections = architecture.connections
         self.processing_steps = processing_order(architecture)
         self.convolution_links = {
@@ -123,6 +165,23 @@ class NumbaStepper:
             and any(not isinstance(k, INTERPRETED) for k in c.couplings)
         ]
         needs_ext = {c.target.name for c in numpy_chains}
+        stacks = reference_groups(fields)
+        # independent sub-networks run on threads of their own for whole blocks of steps;
+        # an architecture with numpy code between interpreter calls runs on one
+        only_interpreted = not (
+            self.processing_steps
+            or numpy_chains
+            or any(runs_in_numpy(lateral_operator(stack[0])) for stack in stacks)
+        )
+        threads = (architecture.threads or usable_cores()) if only_interpreted else 1
+        self.part_of = independent_parts(architecture, threads)
+        self.parts = 1 + max(self.part_of.values(), default=0)
+        by_key: dict[tuple, list[NeuralField]] = defaultdict(list)
+        for f in fields:
+            by_key[(_group_key(f), self.part_of[f.name])].append(f)
+        self.groups = list(by_key.values())
+        self._noise_of, self.noise_size = noise_layout(stacks)
+        self.noise_columns = self._part_columns(fields)
         self._lay_out(elements, needs_ext)
         self._write_program(connections, numpy_chains, dt)
         self._bind_memory(elements)
@@ -136,9 +195,6 @@ class NumbaStepper:
         self.numpy_laterals = []
         self.blocks = []
         lateral_ops = []
-        noise_column = 0
-        self.noise_size = 0
-        noise_of = {}
         for fields in self.groups:
             size = int(np.prod(fields[0].sizes))
             count = len(fields)
@@ -147,31 +203,14 @@ class NumbaStepper:
             f_block = p.alloc(size * count)
             inp_block = p.alloc(size * count)
             const_block = p.alloc(size * count)
-            operator = None
             first = fields[0]
-            if first.sizes and first.lateral_kernels:
-                operator = ConvolutionOperator(
-                    first.sizes,
-                    first.lateral_kernels,
-                    first.borders(),
-                    first.convolution,
-                    owner=f"field '{first.name}'",
-                )
-            # the interpreter runs scalar, dense (1-D) and separable laterals that act on at
-            # most two dimensions (stacks of 2-D or 1-D convolutions) with BLAS; FFT-sized
-            # and fully 3-D ones stay numpy code between interpreter calls
-            big = operator is not None and not (
-                operator.method in ("scalar", "dense") or stacked_form(operator, count) is not None
-            )
+            operator = lateral_operator(first)
+            big = runs_in_numpy(operator)
             ext_block = None
             if big or any(f.name in needs_ext for f in fields):
                 ext_block = p.alloc(size * count)
             if big:
                 self.numpy_laterals.append((operator, f_block, ext_block, count, first.sizes))
-            if first.input_noise_gain > 0:
-                for k, f in enumerate(fields):
-                    noise_of[f.name] = noise_column + k * size
-                noise_column += size * count
             self.blocks.append(
                 Block(
                     fields,
@@ -184,6 +223,7 @@ class NumbaStepper:
                     size,
                     operator,
                     big,
+                    self.part_of[first.name],
                 )
             )
             for k, f in enumerate(fields):
@@ -195,7 +235,6 @@ class NumbaStepper:
                 if ext_block is not None:
                     self.ext[f.name] = (ext_block + off, size)
                 lateral_ops.append((f, operator, big))
-        self.noise_size = noise_column
         self.traces = [e for e in elements if isinstance(e, Preshape)]
         self.gate = {}
         for t in self.traces:
@@ -216,36 +255,42 @@ class NumbaStepper:
             size = int(np.prod(step.shape))
             self.f[step.name] = (p.alloc(size, np.asarray(step.output).ravel()), size)
         self.program_constants(connections)
-        self._lateral_ops, self._noise_of = lateral_ops, noise_of
+        self._lateral_ops = lateral_ops
 
     def _write_program(self, connections, numpy_chains, dt) -> None:
-        """The ops of one step, in the order of the reference stepper."""
+        """The ops of one step, in the order of the reference stepper; each op is written for
+        the part (thread) of the element it writes to."""
         p = self.p
-        lateral_ops, noise_of = self._lateral_ops, self._noise_of
+        lateral_ops, noise_of, part_of = self._lateral_ops, self._noise_of, self.part_of
         k = p.k
         for s in self.sources:
             if isinstance(s, TimedBoost):
+                p.part = part_of[s.name]
                 p.op(k.TIMED, self.f[s.name][0], floats=(s.strength, s.start, s.end))
         for b in self.blocks:
+            p.part = b.part
             p.op(k.COPY, b.inp, b.const, b.n)
             if b.ext is not None:
                 p.op(k.ADD, b.inp, b.ext, b.n)
         for t in self.traces:
+            p.part = part_of[t.name]
             p.op(k.COPY, self.inp[t.name][0], self.const[t.name][0], self.inp[t.name][1])
             if t.name in self.ext:
                 p.op(k.ADD, self.inp[t.name][0], self.ext[t.name][0], self.inp[t.name][1])
         gated = {c.target.name for c in connections if c.slot == "peak detector"}
         for name in gated:
+            p.part = part_of[name]
             p.op(k.FILL, self.gate[name], 0, 1, floats=(0.0,))
-        scalar_links: list[tuple[int, int, float]] = []  # (target, source, gain)
+        scalar_links: list[tuple[int, int, float, int]] = []  # (target, source, gain, part)
         folded_global = set()
         for b in self.blocks:
             op_ = b.operator
+            p.part = b.part
             if not b.fields[0].sizes:
                 for f in b.fields:
                     c = sum(kern.centre_value() for kern in f.lateral_kernels)
                     if c:
-                        scalar_links.append((self.inp[f.name][0], self.f[f.name][0], c))
+                        scalar_links.append((self.inp[f.name][0], self.f[f.name][0], c, b.part))
             elif op_ is None or b.big:
                 continue
             elif op_.method == "scalar":
@@ -279,16 +324,21 @@ class NumbaStepper:
             if c in numpy_chains:
                 self.numpy_plans.append(c)
             elif (link := self._scalar_link(c)) is not None:
-                scalar_links.append(link)
+                scalar_links.append((*link, part_of[c.target.name]))
             else:
                 chains.append(c)
-        if scalar_links:  # every node-to-node gain in one op
-            pairs = np.array([(t, s_) for t, s_, _ in scalar_links], dtype=np.int64)
-            gains = np.array([g for _, _, g in scalar_links])
-            p.op(k.SPARSE, 0, 0, len(scalar_links), p.index(pairs), p.matrix(gains))
+        for part in range(self.parts):  # every node-to-node gain of a part in one op
+            links = [link for link in scalar_links if link[3] == part]
+            if links:
+                p.part = part
+                pairs = np.array([(t, s_) for t, s_, _, _ in links], dtype=np.int64)
+                gains = np.array([g for _, _, g, _ in links])
+                p.op(k.SPARSE, 0, 0, len(links), p.index(pairs), p.matrix(gains))
         for c in chains:
+            p.part = part_of[c.target.name]
             self.program_chain(c)
         for c, (operator, gain) in self.convolution_links.items():
+            p.part = part_of[c.target.name]
             table = self.u if c.read == "activation" else self.f
             target, source = self.inp[c.target.name][0], table[c.source.name][0]
             if operator.method == "scalar":
@@ -302,6 +352,7 @@ class NumbaStepper:
                 self._program_stacked(stacked_form(operator, 1), target, source, gain)
         for f, _, _ in lateral_ops:
             if f.global_inhibition and f.name not in folded_global:
+                p.part = part_of[f.name]
                 p.op(
                     k.GLOBAL,
                     self.inp[f.name][0],
@@ -310,7 +361,8 @@ class NumbaStepper:
                     floats=(f.global_inhibition,),
                 )
         for b in self.blocks:
-            for start, stop in uniform_runs(b.fields, lambda f: (f.tau, f.input_noise_gain)):
+            p.part = b.part
+            for start, stop in self._update_runs(b):
                 first = b.fields[start]
                 scale = math.sqrt(dt) / first.tau * first.input_noise_gain
                 p.op(
@@ -323,6 +375,7 @@ class NumbaStepper:
                 )
         for t in self.traces:
             (u_off, size), inp_off = self.u[t.name], self.inp[t.name][0]
+            p.part = part_of[t.name]
             p.op(
                 k.TRACE_UPDATE,
                 u_off,
@@ -332,6 +385,7 @@ class NumbaStepper:
                 floats=(dt / t.tau_build, dt / t.tau_decay, t.threshold, 1.0 / t.beta),
             )
         for b in self.blocks:
+            p.part = b.part
             runs = uniform_runs(b.fields, lambda f: (f.sigmoid.beta, f.sigmoid.threshold))
             for start, stop in runs:
                 self.program_sigmoid(
@@ -340,6 +394,35 @@ class NumbaStepper:
                     b.u + start * b.size,
                     (stop - start) * b.size,
                 )
+
+    def _part_columns(self, fields: list[NeuralField]) -> list[np.ndarray]:
+        """Each part's ``(first column, count)`` runs of the noise row."""
+        columns: list[list[list[int]]] = [[] for _ in range(self.parts)]
+        for f in sorted(fields, key=lambda f: self._noise_of.get(f.name, -1)):
+            if f.name not in self._noise_of:
+                continue
+            runs, start = columns[self.part_of[f.name]], self._noise_of[f.name]
+            size = int(np.prod(f.sizes))
+            if runs and runs[-1][0] + runs[-1][1] == start:
+                runs[-1][1] += size
+            else:
+                runs.append([start, size])
+        return [np.array(runs, dtype=np.int64).reshape(-1, 2) for runs in columns]
+
+    def _update_runs(self, b: Block) -> list[tuple[int, int]]:
+        """Runs of a block's fields that one update op serves: the same tau and noise gain,
+        and noise columns that follow each other (fields of one stack of the reference
+        stepper can sit on different threads here)."""
+        runs = []
+        for start, stop in uniform_runs(b.fields, lambda f: (f.tau, f.input_noise_gain)):
+            begin = start
+            for i in range(start + 1, stop):
+                here, before = (self._noise_of.get(b.fields[j].name) for j in (i, i - 1))
+                if here is not None and here != before + b.size:
+                    runs.append((begin, i))
+                    begin = i
+            runs.append((begin, stop))
+        return runs
 
     def _bind_memory(self, elements) -> None:
         """Allocate the memory, fill it, and make the elements look into it."""
@@ -351,6 +434,7 @@ class NumbaStepper:
         for name, (off, size, _) in self.const.items():
             self.M[off : off + size] += self._constant_value(name)
         self.ops, self.fops, self.idx, self.mats = p.arrays()
+        self.part_programs = p.part_ops(self.ops, self.fops, self.parts)
         for f, _, _ in lateral_ops:  # outputs of the initial state, computed as every step does
             view = self.view(self.f, f.name, f.sizes)
             f.sigmoid.apply(self.view(self.u, f.name, f.sizes), out=view)
@@ -381,12 +465,17 @@ class NumbaStepper:
             for step in self.processing_steps
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
-        # noise rows for a block of steps, drawn at once; two buffers of ~1 MB: the steps read
-        # one while the helper thread draws into the other (handing a block to the helper costs
+        # noise rows for a block of steps, drawn at once. One thread: two buffers of ~1 MB, the
+        # steps read one while a worker draws into the other (handing a block to a worker costs
         # 40-100 us on a virtual machine, so blocks are long: on 100 x 1-D(100), blocks of 16-64
-        # steps gave 5,500-5,600 steps/s in one session, blocks of 3 gave 4,700)
-        rows = max(1, min(BLOCK, NOISE_BLOCK_SAMPLES // max(1, self.noise_size)))
-        self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(2)]
+        # steps gave 5,500-5,600 steps/s in one session, blocks of 3 gave 4,700). Parts on
+        # threads: one buffer, each part drawing its columns, then a handoff per block, so the
+        # blocks are longer still (the same design: 12,100 steps/s with blocks of 13, 15,300
+        # with 32, 15,000-15,900 with 64)
+        samples = NOISE_BLOCK_SAMPLES if self.parts == 1 else PARTS_BLOCK_SAMPLES
+        rows = max(1, min(BLOCK, samples // max(1, self.noise_size)))
+        buffers = 2 if self.parts == 1 else 1
+        self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(buffers)]
 
     # -- translation helpers ---------------------------------------------------------------
     def program_constants(self, connections) -> None:
@@ -597,9 +686,11 @@ class NumbaStepper:
 
     # -- running ---------------------------------------------------------------------------
     def run(self, steps: int) -> None:
-        """Advance the architecture by ``steps`` Euler steps. The noise of the next block of
-        steps is drawn on the helper thread while this block runs (the other core is otherwise
-        idle: BLAS is pinned to one thread); the samples are the same as drawn in turn."""
+        """Advance the architecture by ``steps`` Euler steps. On one thread, the noise of the
+        next block of steps is drawn on a worker while this block runs (the other core is
+        otherwise idle: BLAS is pinned to one thread); with independent parts on threads of
+        their own, each draws its own columns of a block's noise, then runs the block. Either
+        way the samples are the ones drawn in turn."""
         arch = self.architecture
         recorders = arch._recorders
         for recorder in recorders:
@@ -610,22 +701,27 @@ class NumbaStepper:
         waiting = None  # waits for the block drawn ahead
         try:
             for i, block in enumerate(blocks):
-                noise = self.noise_buffers[i % 2][:block]
-                if stream is not None:
-                    if waiting is not None:
-                        waiting()
-                        waiting = None
-                    else:
-                        stream.fill(noise)
-                    if i + 1 < len(blocks):
-                        upcoming = self.noise_buffers[(i + 1) % 2][: blocks[i + 1]]
-                        waiting = stream.fill_ahead(upcoming)
-                if self.per_step:
-                    for row in range(block):
-                        self._numpy_phase()
-                        self._interpret(noise[row : row + 1], 1)
+                noise = self.noise_buffers[i % len(self.noise_buffers)][:block]
+                if stream is not None and self.parts > 1:  # each part draws its own columns
+                    drawn_from = stream.position
+                    stream.position += noise.size
+                    self._interpret(noise, block, draw_from=drawn_from)
                 else:
-                    self._interpret(noise, block)
+                    if stream is not None:
+                        if waiting is not None:
+                            waiting()
+                            waiting = None
+                        else:
+                            stream.fill(noise)
+                        if i + 1 < len(blocks):
+                            upcoming = self.noise_buffers[(i + 1) % 2][: blocks[i + 1]]
+                            waiting = stream.fill_ahead(upcoming)
+                    if self.per_step:
+                        for row in range(block):
+                            self._numpy_phase()
+                            self._interpret(noise[row : row + 1], 1)
+                    else:
+                        self._interpret(noise, block)
                 for recorder in recorders:
                     recorder.after_step()
         finally:  # stopped early (an error, Ctrl-C): the stream ends where the steps ended
@@ -649,22 +745,30 @@ class NumbaStepper:
             count += block
         return sizes
 
-    def _interpret(self, noise: np.ndarray, steps: int) -> None:
+    def _interpret(self, noise: np.ndarray, steps: int, draw_from: int | None = None) -> None:
+        """``steps`` steps of every part, the parts after the first on worker threads. With
+        ``draw_from``, each part first draws its own columns of the block's noise, samples
+        from that position of the stream on."""
         from .numba_kernels import run_program
 
         arch = self.architecture
-        run_program(
-            self.M,
-            self.ops,
-            self.fops,
-            self.idx,
-            self.mats,
-            noise,
-            steps,
-            arch._time_base,
-            arch.step_count - arch._step_base,
-            arch.dt,
-        )
+        clock = (arch._time_base, arch.step_count - arch._step_base, arch.dt)
+
+        def run_part(part: int) -> None:
+            if draw_from is not None:
+                arch.noise.fill_columns(draw_from, noise, self.noise_columns[part])
+            ops, fops = self.part_programs[part]
+            run_program(self.M, ops, fops, self.idx, self.mats, noise, steps, *clock)
+
+        if self.parts == 1:
+            run_part(0)
+        else:
+            jobs = [worker_pool().submit(run_part, part) for part in range(1, self.parts)]
+            try:
+                run_part(0)
+            finally:  # no job may write into the memory after this returns
+                for job in jobs:
+                    job.result()
         arch.step_count += steps
 
     def _numpy_phase(self) -> None:

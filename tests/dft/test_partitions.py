@@ -1,0 +1,124 @@
+"""Independent sub-networks stepped on threads of their own: the same run as on one thread."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from intentio.dft import (
+    Architecture,
+    ComponentMultiply,
+    Flip,
+    GaussInput,
+    GaussKernel,
+    NeuralField,
+    Projection,
+    StaticGain,
+    WeightMatrix,
+)
+from intentio.dft.errors import ParameterError
+from intentio.dft.memory import Preshape
+from intentio.dft.partitions import connected_components, independent_parts
+from intentio.dft.sources import TimedBoost
+
+pytest.importorskip("numba")
+
+
+@pytest.fixture(autouse=True)
+def once(backend):
+    if backend != "numpy":
+        pytest.skip("this module compares both backends itself")
+
+
+def two_networks(backend: str, threads: int | None, seed: int = 5) -> Architecture:
+    """Two unconnected sub-networks with the same element types, added in turn, so that the
+    noise row of one step (laid out stack by stack) alternates between them."""
+    arch = Architecture(dt=2.0, seed=seed, backend=backend, threads=threads)
+    for prefix, size in (("a", 80), ("b", 60)):
+        arch.add(
+            NeuralField(
+                f"{prefix}.line",
+                sizes=(size,),
+                tau=20.0,
+                input_noise_gain=0.8,
+                global_inhibition=-0.05,
+                lateral_kernels=[GaussKernel(4.0, sigmas=(3.0,))],
+            )
+        )
+    for prefix in ("a", "b"):
+        for i in range(3):
+            arch.add(NeuralField(f"{prefix}.node{i}", tau=30.0, input_noise_gain=0.5,
+                                 lateral_kernels=[GaussKernel(2.0, sigmas=())]))  # fmt: skip
+    for prefix, size, centre in (("a", 80, 20.0), ("b", 60, 40.0)):
+        line, trace = (
+            arch[f"{prefix}.line"],
+            arch.add(Preshape(f"{prefix}.trace", sizes=(size,), tau_build=50.0, tau_decay=500.0)),
+        )
+        cue = arch.add(GaussInput(f"{prefix}.cue", sizes=(size,), amplitude=6.0,
+                                  centers=(centre,), sigmas=(3.0,)))  # fmt: skip
+        go = arch.add(TimedBoost(f"{prefix}.go", strength=3.0, start=10.0, end=80.0))
+        arch.connect(cue, line, ComponentMultiply(f"{prefix}.line"), StaticGain(0.3))
+        arch.connect(cue, line)
+        arch.connect(line, trace)
+        arch.connect(trace, line, Flip((0,)), StaticGain(0.5))
+        arch.connect(go, f"{prefix}.node0", StaticGain(2.0))
+        arch.connect(f"{prefix}.node0", f"{prefix}.node1", StaticGain(1.5))
+        arch.connect(f"{prefix}.node1", f"{prefix}.node2", StaticGain(-1.0))
+        arch.connect(f"{prefix}.node0", line, Projection((), (size,)), StaticGain(1.0))
+        arch.connect(line, f"{prefix}.node2", Projection((None,), (), "max"), StaticGain(2.0))
+        arch.connect(f"{prefix}.node2", trace, slot="peak detector")
+        weights = np.random.default_rng(size).uniform(-0.1, 0.1, (size, size))
+        arch.connect(line, line, WeightMatrix(weights))
+    return arch
+
+
+def test_two_unconnected_networks_on_two_threads_step_as_on_one_and_as_the_reference():
+    on_two, on_one = two_networks("numba", 2), two_networks("numba", 1)
+    reference = two_networks("numpy", None)
+    for arch in (on_two, on_one, reference):
+        arch.run(steps=150)
+    assert (on_two._stepper.parts, on_one._stepper.parts) == (2, 1)
+    # the noise row alternates between the parts: each reads two runs of columns
+    assert [len(c) for c in on_two._stepper.noise_columns] == [2, 2]
+    for a, b, r in zip(on_two, on_one, reference):
+        np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
+        np.testing.assert_allclose(np.asarray(a.output), np.asarray(r.output), atol=1e-9,
+                                   err_msg=a.name)  # fmt: skip
+    assert on_two.noise.position == on_one.noise.position == reference.noise.position
+    assert min(np.max(on_two[f"{p}.line"].activation) for p in "ab") > 3.0  # peaks formed
+    assert min(np.max(on_two[f"{p}.trace"].activation) for p in "ab") > 0.002  # traces grew
+
+
+def test_components_follow_every_kind_of_link():
+    arch = two_networks("numba", 2)
+    components = connected_components(arch)
+    assert [sorted({name.split(".")[0] for name in c}) for c in components] == [["a"], ["b"]]
+    arch.add(NeuralField("loner"))
+    assert len(connected_components(arch)) == 3
+    # a coupling that reads another element's output joins its element to the target's
+    arch.connect("b.node0", "b.node1", ComponentMultiply("loner"))
+    assert sorted(map(len, connected_components(arch))) == [7, 8]  # a, then b + loner
+    arch.connect("a.node1", "b.node2")
+    assert len(connected_components(arch)) == 1
+
+
+def test_parts_are_contiguous_balanced_and_only_used_when_they_pay():
+    arch = Architecture()
+    for i in range(10):
+        arch.add(NeuralField(f"f{i}", sizes=(100,)))
+    part_of = independent_parts(arch, 2)
+    assert [part_of[f"f{i}"] for i in range(10)] == [0] * 5 + [1] * 5
+    assert set(independent_parts(arch, 3).values()) == {0, 1, 2}
+    lopsided = Architecture()
+    lopsided.add(NeuralField("big", sizes=(1000,)))
+    for i in range(5):
+        lopsided.add(NeuralField(f"node{i}"))
+    assert set(independent_parts(lopsided, 2).values()) == {0}
+
+
+def test_threads_must_be_a_whole_number():
+    with pytest.raises(ParameterError, match="threads must be a whole number >= 1"):
+        Architecture(threads=0)
+    arch = Architecture(threads=2)
+    arch.threads = None
+    assert arch.threads is None
