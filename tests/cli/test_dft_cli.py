@@ -90,3 +90,44 @@ def test_steps_lists_the_table_and_the_readme_lists_the_same():
         assert f"`{row.short_name}`" in result.output
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
     assert markdown_list() in readme  # the README's list is the table's
+
+
+def _two_fields() -> str:
+    """Two unconnected noisy fields (cedar repeats a step type's key, one per step)."""
+    field = (
+        '"cedar.dynamics.NeuralField": {{"name": "{0}", "sizes": ["60"], "input noise gain": "1",'
+        ' "resting level": "-2"}}'
+    )
+    return '{"steps": {' + field.format("left") + ", " + field.format("right") + "}}"
+
+
+def test_independent_fields_run_on_both_cores_with_the_numbers_of_one(tmp_path):
+    import h5py
+    import numpy as np
+    import pytest
+
+    from intentio.dft.numba_stepper import numba_available
+    from intentio.dft.workers import usable_cores
+
+    if not numba_available() or usable_cores() < 2:
+        pytest.skip("needs numba and two cores")
+    path = tmp_path / "two.json"
+    path.write_text(_two_fields())
+    info = runner.invoke(app, ["dft", "info", str(path)])
+    assert info.exit_code == 0, info.output
+    assert "2 independent sub-network(s); the numba backend steps them on 2 thread(s)" in " ".join(
+        info.output.split()
+    )
+    recordings = []
+    for threads in ("0", "1"):
+        out = tmp_path / f"threads{threads}"
+        ran = runner.invoke(app, ["dft", "run", str(path), "--steps", "300", "--threads", threads,
+                                  "--out", str(out)])  # fmt: skip
+        assert ran.exit_code == 0, ran.output
+        with h5py.File(out / "recording.h5") as f:
+            recordings.append(
+                {k: np.asarray(v) for k, v in f.items() if isinstance(v, h5py.Dataset)}
+            )
+    assert recordings[0].keys() == recordings[1].keys() and len(recordings[0]) > 0
+    for key in recordings[0]:
+        np.testing.assert_array_equal(recordings[0][key], recordings[1][key], err_msg=key)

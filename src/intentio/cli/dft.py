@@ -54,10 +54,23 @@ def dft_demo(
     console.print(f"wrote {path}")
 
 
-def _compiled(arch, file: Path):
-    """Compile now so that wiring and parameter errors print as located messages."""
-    from intentio.dft import DFTError
+BACKEND_HELP = "numpy, numba or auto (numba when installed)."
 
+
+def _compiled(arch, file: Path, backend: str = "auto"):
+    """Compile now (on ``backend``) so that wiring and parameter errors print as located
+    messages."""
+    from intentio.dft import DFTError
+    from intentio.dft.numba_stepper import numba_available
+
+    if backend not in ("auto", "numpy", "numba"):
+        fail(f"--backend must be numpy, numba or auto, got {backend!r}")
+    if backend == "auto":
+        backend = "numba" if numba_available() else "numpy"
+    try:
+        arch.backend = backend
+    except DFTError as exc:
+        fail(str(exc))
     try:
         arch.compile()
     except DFTError as exc:
@@ -90,12 +103,26 @@ def _print_unsupported(arch) -> None:
 
 
 @dft_app.command("info")
-def dft_info(file: Path = typer.Argument(..., help="A cedar architecture (.json).")) -> None:
+def dft_info(
+    file: Path = typer.Argument(..., help="A cedar architecture (.json)."),
+    backend: str = typer.Option("auto", help=BACKEND_HELP),
+) -> None:
     """Elements, shapes, connections, dt and unsupported steps of a cedar file."""
-    arch = _compiled(load_cedar_file(file, unknown="external"), file)
+    arch = _compiled(load_cedar_file(file, unknown="external"), file, backend)
     console.print(arch.summary())
     console.print(f"dt = {arch.dt} ms ({arch.metadata['dt_from']})")
+    _print_threads(arch)
     _print_unsupported(arch)
+
+
+def _print_threads(arch) -> None:
+    from intentio.dft.partitions import connected_components
+
+    parts = getattr(arch._stepper, "parts", 1)
+    console.print(
+        f"{len(connected_components(arch))} independent sub-network(s); the {arch.backend} "
+        f"backend steps them on {parts} thread(s)"
+    )
 
 
 @dft_app.command("run")
@@ -115,6 +142,10 @@ def dft_run(
         help="Unsupported steps: 'error' refuses the file, 'external' runs them as placeholders "
         "fed zeros (listed as by 'dft info').",
     ),
+    threads: int = typer.Option(
+        0, min=0, help="Threads for independent sub-networks (numba backend; 0: every core)."
+    ),
+    backend: str = typer.Option("auto", help=BACKEND_HELP),
 ) -> None:
     """Run a cedar file; save the HDF5 recording (and plots) to OUT."""
     from rich.progress import Progress
@@ -124,7 +155,9 @@ def dft_run(
     if unknown not in ("error", "external"):
         fail(f"--unknown must be 'error' or 'external', got {unknown!r}")
     output_directory(out, force, "recording.h5")
-    arch = _compiled(load_cedar_file(file, unknown=unknown, seed=seed), file)
+    arch = load_cedar_file(file, unknown=unknown, seed=seed)
+    arch.threads = threads or None
+    arch = _compiled(arch, file, backend)
     _print_unsupported(arch)
     names = names_list(record) or [e.name for e in arch if e.has_state]
     every = interval or max(arch.dt, round(steps / 200) * arch.dt)
