@@ -101,12 +101,12 @@ def _two_fields() -> str:
     return '{"steps": {' + field.format("left") + ", " + field.format("right") + "}}"
 
 
-def test_independent_fields_run_on_both_cores_with_the_numbers_of_one(tmp_path):
-    import h5py
+def test_independent_fields_run_on_both_cores_with_the_numbers_of_one_thread(tmp_path):
     import numpy as np
     import pytest
 
     from intentio.dft.numba_stepper import numba_available
+    from intentio.dft.recording import load_recording
     from intentio.dft.workers import usable_cores
 
     if not numba_available() or usable_cores() < 2:
@@ -124,10 +124,10 @@ def test_independent_fields_run_on_both_cores_with_the_numbers_of_one(tmp_path):
         ran = runner.invoke(app, ["dft", "run", str(path), "--steps", "300", "--threads", threads,
                                   "--out", str(out)])  # fmt: skip
         assert ran.exit_code == 0, ran.output
-        with h5py.File(out / "recording.h5") as f:
-            recordings.append(
-                {k: np.asarray(v) for k, v in f.items() if isinstance(v, h5py.Dataset)}
-            )
-    assert recordings[0].keys() == recordings[1].keys() and len(recordings[0]) > 0
-    for key in recordings[0]:
-        np.testing.assert_array_equal(recordings[0][key], recordings[1][key], err_msg=key)
+        recordings.append(load_recording(out / "recording.h5"))
+    assert recordings[0].names == recordings[1].names == ["left", "right"]
+    np.testing.assert_array_equal(recordings[0].times, recordings[1].times)
+    for name in ("left", "right"):  # one stack cut in two: equal to rounding
+        np.testing.assert_allclose(recordings[0].data[name], recordings[1].data[name], rtol=0,
+                                   atol=1e-12, err_msg=name)  # fmt: skip
+    assert np.ptp(recordings[0].data["left"]) > 0  # the noise moved it

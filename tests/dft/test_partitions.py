@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import time
+from concurrent.futures import Future
+
 import numpy as np
 import pytest
 
@@ -87,6 +90,78 @@ def test_two_unconnected_networks_on_two_threads_step_as_on_one_and_as_the_refer
     assert on_two.noise.position == on_one.noise.position == reference.noise.position
     assert min(np.max(on_two[f"{p}.line"].activation) for p in "ab") > 3.0  # peaks formed
     assert min(np.max(on_two[f"{p}.trace"].activation) for p in "ab") > 0.002  # traces grew
+
+
+def lines_with_one_stack(threads: int | None, globals_=(-0.05, -0.05, -0.02)) -> Architecture:
+    """Three unconnected 1-D fields of one stack (BLAS laterals), cut 1 + 2 on two threads."""
+    arch = Architecture(dt=1.0, seed=2, backend="numba", threads=threads)
+    for i, c_glob in enumerate(globals_):
+        line = arch.add(
+            NeuralField(
+                f"line{i}",
+                sizes=(70,),
+                tau=15.0,
+                input_noise_gain=0.6,
+                global_inhibition=c_glob,
+                lateral_kernels=[GaussKernel(5.0, sigmas=(3.0,)), GaussKernel(-1.0, sigmas=(9.0,))],
+                convolution="dense",
+            )
+        )
+        cue = GaussInput(f"cue{i}", sizes=(70,), amplitude=5.0, centers=(20 + 10 * i,), sigmas=(3,))
+        arch.add(cue) >> line
+    return arch
+
+
+@pytest.mark.parametrize("globals_", [(-0.05, -0.05, -0.02), (-0.05, -0.05, -0.05)])
+def test_a_stack_cut_between_threads_agrees_with_the_whole_stack_to_rounding(globals_):
+    """A stack of fields with a BLAS lateral cut between threads: the global inhibition is
+    folded into the kernel as for the whole stack (the same ops as on one thread), and the
+    numbers agree to rounding (BLAS may round a row by its place in the product)."""
+    on_two, on_one = lines_with_one_stack(2, globals_), lines_with_one_stack(1, globals_)
+    on_two.run(steps=300)
+    on_one.run(steps=300)
+    assert sorted(len(b.fields) for b in on_two._stepper.blocks) == [1, 2]
+    globals_ops = [
+        int(np.sum(s.ops[:, 0] == s.p.k.GLOBAL)) for s in (on_two._stepper, on_one._stepper)
+    ]
+    assert globals_ops[0] == globals_ops[1] == (0 if len(set(globals_)) == 1 else 3)
+    for a, b in zip(on_two, on_one):
+        np.testing.assert_allclose(np.asarray(a.output), np.asarray(b.output), rtol=0,
+                                   atol=1e-12, err_msg=a.name)  # fmt: skip
+    assert np.max(on_two["line0"].activation) > 0  # a peak
+
+
+def test_an_interrupted_wait_lets_every_part_finish_its_block(monkeypatch):
+    """Ctrl-C while the caller waits for the parts: no part writes after ``run`` returns, and
+    the state, step count and stream are those of whole steps."""
+    arch = two_networks("numba", 2)
+    arch.run(steps=1)
+    wait = Future.result
+    calls = {"n": 0}
+
+    def interrupted(job, timeout=None):
+        calls["n"] += 1
+        if calls["n"] == 3:  # the first wait of the second block
+            raise KeyboardInterrupt
+        return wait(job, timeout)
+
+    monkeypatch.setattr(Future, "result", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        arch.run(steps=64 * 5)
+    monkeypatch.undo()
+    assert arch.step_count == 1 + 2 * 64  # the interrupted block was finished and counted
+    states = [np.array(e.activation) for e in arch if e.has_state]
+    time.sleep(0.1)
+    for state, e in zip(states, (e for e in arch if e.has_state)):
+        np.testing.assert_array_equal(state, np.asarray(e.activation), err_msg=e.name)
+    reference = two_networks("numba", 1)
+    reference.run(steps=arch.step_count)
+    for a, b in zip(reference, arch):
+        np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
+    assert arch.noise.position == reference.noise.position
+    arch.run(steps=10)  # and it goes on
+    reference.run(steps=10)
+    np.testing.assert_array_equal(arch["b.line"].output, reference["b.line"].output)
 
 
 def test_components_follow_every_kind_of_link():

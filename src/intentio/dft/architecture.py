@@ -76,7 +76,7 @@ class Architecture:
     architecture recompiles and keeps its state.
 
     ``threads``: how many threads the numba backend may step independent sub-networks on
-    (None: every usable core); the result does not depend on it.
+    (None: every usable core); results agree with one thread to rounding (README, "Faster").
     """
 
     def __init__(

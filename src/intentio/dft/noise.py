@@ -209,10 +209,10 @@ class NormalStream:
         return wait
 
     def fill_columns(self, start: int, out: np.ndarray, columns: np.ndarray) -> None:
-        """Some columns of a block of rows drawn as one ``fill`` of the whole block from sample
-        ``start`` on would draw them, the others left as they are; ``columns`` holds one
-        ``(first column, count)`` per run. The position does not move: the caller that shares
-        a block out between threads moves it past the block once."""
+        """Write into some columns of the 2-D block ``out`` the samples that one ``fill`` of the
+        whole block from sample ``start`` on would put there, leaving the other columns as they
+        are; ``columns`` holds one ``(first column, count)`` per run. The position does not
+        move: the caller that shares a block out between threads moves it past the block once."""
         if self._kernel is None:
             width = out.shape[1]
             for r in range(out.shape[0]):

@@ -41,7 +41,7 @@ from .sigmoids import (
 )
 from .sources import TimedBoost
 from .stepper import _group_key, _is_constant
-from .workers import usable_cores, worker_pool
+from .workers import usable_cores, wait_for_all, worker_pool
 
 if TYPE_CHECKING:
     from .architecture import Architecture
@@ -166,6 +166,7 @@ class NumbaStepper:
         ]
         needs_ext = {c.target.name for c in numpy_chains}
         stacks = reference_groups(fields)
+        self._stack_of = {f.name: stack for stack in stacks for f in stack}
         # independent sub-networks run on threads of their own for whole blocks of steps;
         # an architecture with numpy code between interpreter calls runs on one
         only_interpreted = not (
@@ -199,13 +200,13 @@ class NumbaStepper:
             size = int(np.prod(fields[0].sizes))
             count = len(fields)
             u0 = np.concatenate([previous_state(f, f.sizes).ravel() for f in fields])
+            first = fields[0]
+            operator = lateral_operator(first)
+            big = runs_in_numpy(operator)
             u_block = p.alloc(size * count, u0)
             f_block = p.alloc(size * count)
             inp_block = p.alloc(size * count)
             const_block = p.alloc(size * count)
-            first = fields[0]
-            operator = lateral_operator(first)
-            big = runs_in_numpy(operator)
             ext_block = None
             if big or any(f.name in needs_ext for f in fields):
                 ext_block = p.alloc(size * count)
@@ -297,8 +298,10 @@ class NumbaStepper:
                 p.op(k.SCALE_ADD, b.inp, b.f, b.n, floats=(op_.scale,))
             elif op_.method == "dense":
                 matrix = op_.matrix_t.copy()
-                glob = {f.global_inhibition for f in b.fields}
-                if len(glob) == 1:  # as the reference stepper: c_glob folded into the matrix
+                # as the reference stepper: c_glob folded into the matrix when the whole stack
+                # shares it (decided for the stack, also when it is cut between threads)
+                glob = {f.global_inhibition for f in self._stack_of[b.fields[0].name]}
+                if len(glob) == 1:
                     matrix += glob.pop()
                     folded_global.update(f.name for f in b.fields)
                 scratch = p.alloc(b.n)
@@ -746,9 +749,10 @@ class NumbaStepper:
         return sizes
 
     def _interpret(self, noise: np.ndarray, steps: int, draw_from: int | None = None) -> None:
-        """``steps`` steps of every part, the parts after the first on worker threads. With
-        ``draw_from``, each part first draws its own columns of the block's noise, samples
-        from that position of the stream on."""
+        """``steps`` steps of every part; several parts run on the worker threads while this
+        thread waits (a Ctrl-C arrives only in this thread: the parts still finish the block,
+        so the state is always that of whole steps). With ``draw_from``, each part first draws
+        its own columns of the block's noise, samples from that position of the stream on."""
         from .numba_kernels import run_program
 
         arch = self.architecture
@@ -762,14 +766,14 @@ class NumbaStepper:
 
         if self.parts == 1:
             run_part(0)
-        else:
-            jobs = [worker_pool().submit(run_part, part) for part in range(1, self.parts)]
-            try:
-                run_part(0)
-            finally:  # no job may write into the memory after this returns
-                for job in jobs:
-                    job.result()
-        arch.step_count += steps
+            arch.step_count += steps
+            return
+        jobs = [worker_pool().submit(run_part, part) for part in range(self.parts)]
+        error = wait_for_all(jobs)
+        if all(job.exception() is None for job in jobs):  # every part ran the whole block
+            arch.step_count += steps
+        if error is not None:
+            raise error
 
     def _numpy_phase(self) -> None:
         for plan in self.processing:

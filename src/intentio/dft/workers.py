@@ -1,16 +1,16 @@
 """The process's worker threads, beside the thread that steps an architecture.
 
-The numba kernels release the GIL, so a worker can draw noise ahead or run an independent
-sub-network while the caller runs another. One pool per process, one thread fewer than the
-usable cores (at least one); a forked child gets its own, as the parent's threads do not
-exist there and jobs sent to them would never run.
+The numba kernels release the GIL, so a worker can draw noise ahead while the caller steps,
+or every worker step an independent sub-network while the caller waits. One pool per process,
+a thread per usable core; a forked child gets its own, as the parent's threads do not exist
+there and jobs sent to them would never run.
 """
 
 from __future__ import annotations
 
 import os
 import threading
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 
 _pool: ThreadPoolExecutor | None = None
 _pool_pid = 0
@@ -30,7 +30,24 @@ def worker_pool() -> ThreadPoolExecutor:
     global _pool, _pool_pid
     with _pool_lock:
         if _pool is None or _pool_pid != os.getpid():
-            workers = max(1, usable_cores() - 1)
+            workers = max(1, usable_cores())
             _pool = ThreadPoolExecutor(workers, thread_name_prefix="intentio-worker")
             _pool_pid = os.getpid()
         return _pool
+
+
+def wait_for_all(jobs: list[Future]) -> BaseException | None:
+    """Wait until every job has finished, also when the wait itself is interrupted (Ctrl-C),
+    so that nothing runs on after the caller returns; the first exception met (a job's own or
+    the interruption) is returned, not raised."""
+    first = None
+    for job in jobs:
+        while True:
+            try:
+                job.result()
+                break
+            except BaseException as exc:  # noqa: BLE001 - re-raised by the caller
+                first = first or exc
+                if job.done():
+                    break
+    return first
