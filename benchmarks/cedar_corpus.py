@@ -116,8 +116,9 @@ def round_trip(arch, unknown: str) -> str:
     return "lossless" if not found else f"differs: {found[0][:100].replace('|', '/')}"
 
 
-def backend_difference(path: Path, load: str, steps: int) -> float:
-    """Largest difference of any state between the numpy and numba runs of one file."""
+def backend_difference(path: Path, load: str, steps: int) -> tuple[float, int]:
+    """Largest difference of any state between the numpy and numba runs of one file, and the
+    threads the numba backend stepped it on (independent sub-networks share the cores)."""
     unknown = "external" if load == "external" else "error"
     runs = []
     for backend in ("numpy", "numba"):
@@ -127,9 +128,10 @@ def backend_difference(path: Path, load: str, steps: int) -> float:
             warnings.simplefilter("ignore")
             arch.run(steps=steps)
         runs.append({e.name: np.array(e.activation) for e in arch if e.has_state})
-    return max(
+    difference = max(
         (float(np.max(np.abs(runs[0][k] - runs[1][k]), initial=0.0)) for k in runs[0]), default=0.0
     )
+    return difference, arch._stepper.parts
 
 
 def main() -> None:
@@ -148,13 +150,13 @@ def main() -> None:
     if args.compare:
         for r in rows:
             if r.get("run") == "runs":
-                r["difference"] = backend_difference(r["file"], r["load"], args.steps)
+                r["difference"], r["threads"] = backend_difference(r["file"], r["load"], args.steps)
     print(f"## cedar files under {args.directory} ({args.steps} steps, {args.backend})\n")
     print(
-        "| file | load | elements | dt ms | run | load ms | run ms | numba diff | round trip "
-        "| note |"
+        "| file | load | elements | dt ms | run | load ms | run ms | numba diff | numba threads "
+        "| round trip | note |"
     )
-    print("|---|---|---:|---:|---|---:|---:|---:|---|---|")
+    print("|---|---|---:|---:|---|---:|---:|---:|---:|---|---|")
     for r in rows:
         name = r["file"].relative_to(args.directory)
         note = r.get("error", "")
@@ -166,7 +168,7 @@ def main() -> None:
         print(
             f"| {name} | {r['load']} | {r.get('elements', '')} | {r.get('dt', '')} | "
             f"{r.get('run', '')} | {r.get('load ms', 0):.0f} | {r.get('run ms', 0):.0f} | "
-            f"{difference} | {r.get('round trip', '')} | {note} |"
+            f"{difference} | {r.get('threads', '')} | {r.get('round trip', '')} | {note} |"
         )
     loads = Counter(r["load"] for r in rows)
     runs = Counter(r.get("run", "not run") for r in rows)
