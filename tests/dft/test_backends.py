@@ -341,3 +341,57 @@ def test_a_run_stopped_by_an_error_leaves_the_stream_where_its_steps_ended(monke
     reference.run(steps=arch.step_count)
     for a, b in zip(reference, arch):
         np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
+
+
+def test_steps_beside_the_numpy_code_are_the_steps_in_written_order():
+    """Ops that touch nothing the numpy code of a step writes (and write nothing it reads)
+    run while it runs on a worker: the same numbers as the step in its written order."""
+    beside, in_order = mixed_architecture("numba", seed=4), mixed_architecture("numba", seed=4)
+    beside.run(steps=1)
+    in_order.run(steps=1)
+    early, late = beside._stepper.early_program, beside._stepper.late_program
+    assert len(early[0]) > 0 and len(late[0]) > 0
+    in_order._stepper.early_program = None
+    beside.run(steps=40)
+    in_order.run(steps=40)
+    for a, b in zip(beside, in_order):
+        np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
+
+
+def test_every_interpreter_op_says_what_it_reads_and_writes():
+    from intentio.dft import numba_kernels
+    from intentio.dft.op_effects import EFFECTS
+
+    names = ["COPY", "ADD", "ADD_SCALAR", "SCALE_ADD", "SCALE", "FILL", "CONV1D", "GLOBAL",
+             "MATVEC", "GATHER", "SCATTER", "MULTIPLY", "FIELD_UPDATE", "TRACE_UPDATE",
+             "SIGMOID", "TIMED", "SPARSE", "REDUCE_ALL", "MATMUL_ADD", "SEPARABLE2D",
+             "REDUCE_AXIS", "BROADCAST"]  # fmt: skip
+    codes = {getattr(numba_kernels, name) for name in names}
+    assert len(codes) == len(names)
+    assert codes == set(EFFECTS)
+
+
+def test_an_interrupted_wait_for_the_numpy_code_leaves_whole_steps(monkeypatch):
+    from concurrent.futures import Future
+
+    arch = mixed_architecture("numba", seed=4)
+    arch.run(steps=1)
+    wait = Future.result
+    calls = {"n": 0}
+
+    def interrupted(job, timeout=None):
+        calls["n"] += 1
+        if calls["n"] == 5:
+            raise KeyboardInterrupt
+        return wait(job, timeout)
+
+    monkeypatch.setattr(Future, "result", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        arch.run(steps=30)
+    monkeypatch.undo()
+    reference = mixed_architecture("numba", seed=4)
+    reference.run(steps=arch.step_count)
+    assert 1 < arch.step_count < 31
+    for a, b in zip(reference, arch):
+        np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
+    assert arch.noise.position == reference.noise.position

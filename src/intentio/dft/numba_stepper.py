@@ -468,6 +468,9 @@ class NumbaStepper:
             for step in self.processing_steps
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
+        self.early_program = self.late_program = None
+        if self.per_step and self.parts == 1:
+            self._split_around_numpy()
         # noise rows for a block of steps, drawn at once. One thread: two buffers of ~1 MB, the
         # steps read one while a worker draws into the other (handing a block to a worker costs
         # 40-100 us on a virtual machine, so blocks are long: on 100 x 1-D(100), blocks of 16-64
@@ -479,6 +482,20 @@ class NumbaStepper:
         rows = max(1, min(BLOCK, samples // max(1, self.noise_size)))
         buffers = 2 if self.parts == 1 else 1
         self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(buffers)]
+
+    def _split_around_numpy(self) -> None:
+        """The ops of a step that may run while its numpy code runs on a worker (they touch
+        no memory the numpy code writes and write none it reads; the numpy code is taken to
+        read every element's state and output) and the ops that follow it."""
+        from .op_effects import ahead_of_numpy
+
+        state = [(off, off + size) for table in (self.u, self.f) for off, size in table.values()]
+        outputs = [self.f[step.name] for step in self.processing_steps]
+        numpy_writes = [(off, off + size) for off, size in [*self.ext.values(), *outputs]]
+        ahead = ahead_of_numpy(self.ops, self.idx, self.M.size, state, numpy_writes)
+        if ahead.any():
+            self.early_program = (self.ops[ahead].copy(), self.fops[ahead].copy())
+            self.late_program = (self.ops[~ahead].copy(), self.fops[~ahead].copy())
 
     # -- translation helpers ---------------------------------------------------------------
     def program_constants(self, connections) -> None:
@@ -719,7 +736,10 @@ class NumbaStepper:
                         if i + 1 < len(blocks):
                             upcoming = self.noise_buffers[(i + 1) % 2][: blocks[i + 1]]
                             waiting = stream.fill_ahead(upcoming)
-                    if self.per_step:
+                    if self.early_program is not None:
+                        for row in range(block):
+                            self._step_beside_numpy(noise[row : row + 1])
+                    elif self.per_step:
                         for row in range(block):
                             self._numpy_phase()
                             self._interpret(noise[row : row + 1], 1)
@@ -772,6 +792,26 @@ class NumbaStepper:
         error = wait_for_all(jobs)
         if all(job.exception() is None for job in jobs):  # every part ran the whole block
             arch.step_count += steps
+        if error is not None:
+            raise error
+
+    def _step_beside_numpy(self, noise: np.ndarray) -> None:
+        """One step: the numpy code on a worker while this thread runs the ops that do not
+        wait for it, then the rest. An interruption before the rest leaves the state of the
+        step before (the early ops write inputs and scratch only)."""
+        from .numba_kernels import run_program
+
+        arch = self.architecture
+        clock = (arch._time_base, arch.step_count - arch._step_base, arch.dt)
+        job = worker_pool().submit(self._numpy_phase)
+        try:
+            run_program(self.M, *self.early_program, self.idx, self.mats, noise, 1, *clock)
+        finally:  # the numpy code must not run on after this returns
+            error = wait_for_all([job])
+        if job.exception() is not None:
+            raise job.exception()
+        run_program(self.M, *self.late_program, self.idx, self.mats, noise, 1, *clock)
+        arch.step_count += 1
         if error is not None:
             raise error
 
