@@ -358,6 +358,36 @@ def test_steps_beside_the_numpy_code_are_the_steps_in_written_order():
         np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
 
 
+def test_numpy_code_too_small_to_pay_for_a_handoff_runs_in_order():
+    from intentio.dft import Resize
+
+    arch = Architecture(dt=1.0, backend="numba")
+    a = arch.add(NeuralField("a", sizes=(50,), lateral_kernels=[GaussKernel(3.0, sigmas=(2.0,))]))
+    b = arch.add(NeuralField("b", sizes=(40,), lateral_kernels=[GaussKernel(3.0, sigmas=(2.0,))]))
+    arch.connect(arch.add(GaussInput("cue", sizes=(50,), amplitude=5.0, centers=(20,))), a)
+    arch.connect(a, b, Resize((40,)), StaticGain(0.5))
+    arch.run(steps=1)
+    assert arch._stepper.per_step and arch._stepper.early_program is None
+
+
+def test_numpy_code_beside_the_interpreter_keeps_the_callers_error_settings():
+    """np.errstate is a context variable: the worker must run the numpy code in the caller's."""
+    arch = mixed_architecture("numba", seed=4)
+    arch.run(steps=1)
+    assert arch._stepper.early_program is not None
+    seen = []
+
+    def recording(phase=arch._stepper._numpy_phase):
+        seen.append(np.geterr()["over"])
+        phase()
+
+    arch._stepper._numpy_phase = recording
+    with np.errstate(over="raise"):
+        arch.run(steps=2)
+    arch.run(steps=1)
+    assert seen == ["raise", "raise", np.geterr()["over"]] and seen[-1] != "raise"
+
+
 def test_every_interpreter_op_says_what_it_reads_and_writes():
     from intentio.dft import numba_kernels
     from intentio.dft.op_effects import EFFECTS

@@ -11,6 +11,7 @@ reference stepper, so both backends agree to rounding error.
 
 from __future__ import annotations
 
+import contextvars
 import math
 from collections import defaultdict
 from typing import TYPE_CHECKING
@@ -51,6 +52,11 @@ INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
 BLOCK = 64  # at most this many steps' noise is drawn at once
 NOISE_BLOCK_SAMPLES = 1 << 17  # samples per noise buffer (1 MB), at least one step's
 PARTS_BLOCK_SAMPLES = 1 << 20  # the same with parts on threads (one buffer of up to 8 MB)
+# a step's numpy code runs beside the interpreter only when both sides have at least this many
+# samples to work on (the numpy code: its inputs; the ops that run beside it: their lengths): a
+# handoff to a worker costs ~50 us here (two 1-D fields joined by a Resize ran 5x slower beside,
+# 69 vs 13 us per step; the agent, 25 k and 1.2 M samples: 1.79 vs 2.65 ms)
+BESIDE_MIN_SAMPLES = 10_000
 
 
 def stacked_form(operator: ConvolutionOperator, count: int):
@@ -493,7 +499,10 @@ class NumbaStepper:
         outputs = [self.f[step.name] for step in self.processing_steps]
         numpy_writes = [(off, off + size) for off, size in [*self.ext.values(), *outputs]]
         ahead = ahead_of_numpy(self.ops, self.idx, self.M.size, state, numpy_writes)
-        if ahead.any():
+        numpy_samples = sum(np.asarray(source).size for source, _, _ in self.numpy_closures)
+        numpy_samples += sum(outputs.size for _, outputs, _ in self.lateral_views)
+        numpy_samples += sum(size for _, size in outputs)
+        if min(numpy_samples, int(self.ops[ahead, 3].sum())) >= BESIDE_MIN_SAMPLES:
             self.early_program = (self.ops[ahead].copy(), self.fops[ahead].copy())
             self.late_program = (self.ops[~ahead].copy(), self.fops[~ahead].copy())
 
@@ -803,7 +812,8 @@ class NumbaStepper:
 
         arch = self.architecture
         clock = (arch._time_base, arch.step_count - arch._step_base, arch.dt)
-        job = worker_pool().submit(self._numpy_phase)
+        # in the caller's context: numpy's error settings (np.errstate) are context variables
+        job = worker_pool().submit(contextvars.copy_context().run, self._numpy_phase)
         try:
             run_program(self.M, *self.early_program, self.idx, self.mats, noise, 1, *clock)
         finally:  # the numpy code must not run on after this returns
