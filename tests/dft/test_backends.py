@@ -370,6 +370,13 @@ def test_numpy_code_too_small_to_pay_for_a_handoff_runs_in_order():
     assert arch._stepper.per_step and arch._stepper.early_program is None
 
 
+def test_one_thread_keeps_the_numpy_code_in_line():
+    arch = mixed_architecture("numba", seed=4)
+    arch.threads = 1
+    arch.run(steps=1)
+    assert arch._stepper.per_step and arch._stepper.early_program is None
+
+
 def test_numpy_code_beside_the_interpreter_keeps_the_callers_error_settings():
     """np.errstate is a context variable: the worker must run the numpy code in the caller's."""
     arch = mixed_architecture("numba", seed=4)

@@ -475,7 +475,7 @@ class NumbaStepper:
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
         self.early_program = self.late_program = None
-        if self.per_step and self.parts == 1:
+        if self.per_step and (self.architecture.threads or usable_cores()) > 1:
             self._split_around_numpy()
         # noise rows for a block of steps, drawn at once. One thread: two buffers of ~1 MB, the
         # steps read one while a worker draws into the other (handing a block to a worker costs
