@@ -18,10 +18,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .convolution import ConvolutionOperator, normalise_borders
 from .couplings import (
     ComponentMultiply,
-    Convolution,
     Flip,
     Projection,
     StaticGain,
@@ -30,6 +28,14 @@ from .couplings import (
 )
 from .field import NeuralField
 from .memory import Preshape
+from .numba_layout import (
+    interpreted_convolution,
+    lateral_operator,
+    noise_layout,
+    reference_groups,
+    runs_in_numpy,
+    stacked_form,
+)
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
 from .partitions import independent_parts
 from .processing import Processing, ProcessingPlan, processing_order
@@ -57,85 +63,6 @@ PARTS_BLOCK_SAMPLES = 1 << 20  # the same with parts on threads (one buffer of u
 # handoff to a worker costs ~50 us here (two 1-D fields joined by a Resize ran 5x slower beside,
 # 69 vs 13 us per step; the agent, 25 k and 1.2 M samples: 1.79 vs 2.65 ms)
 BESIDE_MIN_SAMPLES = 10_000
-
-
-def stacked_form(operator: ConvolutionOperator, count: int):
-    """``(fields, rows, cols, [(left band | None, right band)])`` when a separable operator on
-    a stack of ``count`` arrays acts on the last two (or one) dimensions only (every kernel has
-    sigma 0 along the leading ones): a stack of 2-D or 1-D convolutions; else None."""
-    if operator.method != "separable":
-        return None
-    shape = operator.shape
-    if any(b is not None for bands in operator._bands for b in bands[: len(shape) - 2]):
-        return None
-    fields = count * int(np.prod(shape[:-2]))
-    rows = shape[-2] if len(shape) >= 2 else 1
-    bands = [(bands[-2] if len(shape) >= 2 else None, bands[-1]) for bands in operator._bands]
-    return fields, rows, shape[-1], bands
-
-
-def interpreted_convolution(c) -> tuple[ConvolutionOperator, float] | None:
-    """(operator, gain) for a connection made of one fixed-kernel :class:`Convolution` and
-    gains that the interpreter can run (scalar, dense or stacked separable); else None."""
-    first, *rest = c.couplings or (None,)
-    if not isinstance(first, Convolution) or not all(isinstance(g, StaticGain) for g in rest):
-        return None
-    if c.slot != "input" or isinstance(c.target, Processing) or c.target.shape != c.source.shape:
-        return None
-    if _is_constant(c):  # summed once into the constant inputs
-        return None
-    shape = tuple(c.source.shape)
-    if not shape:
-        return None
-    borders = normalise_borders(first.border, len(shape), "Convolution")
-    operator = ConvolutionOperator(shape, first.kernels, borders, first.method,
-                                   owner="Convolution coupling")  # fmt: skip
-    if operator.method not in ("scalar", "dense") and stacked_form(operator, 1) is None:
-        return None
-    return operator, math.prod(g.gain for g in rest)
-
-
-def lateral_operator(field: NeuralField) -> ConvolutionOperator | None:
-    """The operator of a field's lateral interaction (None without one)."""
-    if not (field.sizes and field.lateral_kernels):
-        return None
-    return ConvolutionOperator(
-        field.sizes,
-        field.lateral_kernels,
-        field.borders(),
-        field.convolution,
-        owner=f"field '{field.name}'",
-    )
-
-
-def runs_in_numpy(operator: ConvolutionOperator | None) -> bool:
-    """True for a lateral interaction the interpreter does not run: FFT-sized ones and fully
-    3-D ones stay numpy code between interpreter calls (scalar, dense and separable ones that
-    act on at most two dimensions, stacks of 2-D or 1-D convolutions, run in it with BLAS)."""
-    return operator is not None and not (
-        operator.method in ("scalar", "dense") or stacked_form(operator, 1) is not None
-    )
-
-
-def reference_groups(fields: list[NeuralField]) -> list[list[NeuralField]]:
-    """The stacks of fields of the reference stepper (same shape, sigmoid type, kernels...)."""
-    by_key: dict[tuple, list[NeuralField]] = defaultdict(list)
-    for f in fields:
-        by_key[_group_key(f)].append(f)
-    return list(by_key.values())
-
-
-def noise_layout(groups: list[list[NeuralField]]) -> tuple[dict[str, int], int]:
-    """Where each noisy field's samples sit in a step's noise row, and the row's length: stack
-    after stack of :func:`reference_groups`, as the reference stepper draws them, so both
-    backends read the same samples."""
-    offsets, column = {}, 0
-    for group in groups:
-        if group[0].input_noise_gain > 0:
-            for f in group:
-                offsets[f.name] = column
-                column += int(np.prod(f.sizes))
-    return offsets, column
 
 
 def numba_available() -> bool:
@@ -500,7 +427,7 @@ class NumbaStepper:
         numpy_writes = [(off, off + size) for off, size in [*self.ext.values(), *outputs]]
         ahead = ahead_of_numpy(self.ops, self.idx, self.M.size, state, numpy_writes)
         numpy_samples = sum(np.asarray(source).size for source, _, _ in self.numpy_closures)
-        numpy_samples += sum(outputs.size for _, outputs, _ in self.lateral_views)
+        numpy_samples += sum(stack.size for _, stack, _ in self.lateral_views)
         numpy_samples += sum(size for _, size in outputs)
         if min(numpy_samples, int(self.ops[ahead, 3].sum())) >= BESIDE_MIN_SAMPLES:
             self.early_program = (self.ops[ahead].copy(), self.fops[ahead].copy())
