@@ -154,3 +154,21 @@ def test_memory_limit_at_construction_and_at_compile(monkeypatch):
     monkeypatch.setenv("INTENTIO_MEMORY_LIMIT", "lots")
     with pytest.raises(ParameterError, match="INTENTIO_MEMORY_LIMIT='lots'"):
         Architecture(memory_limit=None).add(NeuralField("x", (3,)))
+
+
+def test_a_large_field_connected_to_itself_compiles_without_a_dense_matrix():
+    """Only a 1-D field's self-connection can become part of its lateral matrix; a 3-D field of
+    8,000 samples once got an 8,000 x 8,000 identity (512 MB) built for nothing (the agent's
+    36,000-sample index memory: 9.7 GiB)."""
+    import tracemalloc
+
+    arch = Architecture(dt=1.0, backend="numpy")
+    field = arch.add(NeuralField("cube", sizes=(20, 20, 20), tau=20.0))
+    arch.connect(field, field, StaticGain(0.5))
+    tracemalloc.start()
+    arch.compile()
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert peak < 50e6
+    arch.run(steps=3)
+    assert np.all(np.isfinite(field.activation))

@@ -199,9 +199,16 @@ class _DenseLateral:
         return np.matmul(stack, self.matrix_t, out=out)
 
 
+ABSORBED_MAX_SIZE = 4096  # a 1-D field's self-connection folded into a dense lateral matrix
+
+
 def _self_connection_matrix(connection) -> np.ndarray | None:
-    """The matrix of a field-to-itself connection made only of gains and square weights."""
+    """The matrix of a 1-D field-to-itself connection made only of gains and square weights
+    (only those can be absorbed into a lateral matrix; a 3-D index memory of 36,000 samples
+    once had a 9.7 GiB identity built here for nothing)."""
     if connection.source is not connection.target or not isinstance(connection.source, NeuralField):
+        return None
+    if len(connection.source.sizes) != 1 or connection.source.sizes[0] > ABSORBED_MAX_SIZE:
         return None
     n = int(np.prod(connection.source.sizes))
     matrix = np.eye(n)
