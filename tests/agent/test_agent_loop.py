@@ -44,27 +44,3 @@ def test_images_are_taken_every_vision_period_and_the_body_every_tick():
 def test_periods_must_be_whole_multiples(changes):
     with pytest.raises(ValueError, match="whole multiple"):
         replace(AgentParameters(), **changes)
-
-
-def test_the_engine_steps_beside_its_numpy_code_with_the_numbers_of_a_step_in_order():
-    """The agent's engine runs the ops that do not wait for its numpy code (lateral FFTs,
-    resizing) while that code runs on a worker: the state after a few control periods is
-    bit for bit the state of steps run in their written order."""
-    pytest.importorskip("numba")
-    plan = load_plan(ROOT / "examples/fig1/plan.yaml")
-    scene = load_scene(ROOT / "examples/fig1/scene.yaml")
-    agents = []
-    for beside in (True, False):
-        agent = Agent(World(scene, seed=0, width=128, height=96), plan, seed=0, backend="numba")
-        agent.step()
-        stepper = agent.arch._stepper
-        assert stepper.early_program is not None and len(stepper.early_program[0]) > 100
-        if not beside:
-            stepper.early_program = None
-        for _ in range(12):
-            agent.step()
-        agents.append(agent)
-    for a, b in zip(*(agent.arch for agent in agents)):
-        if a.has_state:
-            np.testing.assert_array_equal(a.activation, b.activation, err_msg=a.name)
-    assert agents[0].arch.noise.position == agents[1].arch.noise.position

@@ -75,9 +75,8 @@ class Architecture:
     Parameters of any element or coupling may be changed between ``run()`` calls; the
     architecture recompiles and keeps its state.
 
-    ``threads``: how many threads the numba backend may step independent sub-networks on,
-    and whether a step's numpy code may run beside its interpreter (not with 1; None: every
-    usable core); results agree with one thread to rounding (README, "Faster").
+    ``threads``: how many threads the numba backend may step independent sub-networks on
+    (None: every usable core); results agree with one thread to rounding (README, "Faster").
     """
 
     def __init__(

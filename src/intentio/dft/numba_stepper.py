@@ -11,7 +11,6 @@ reference stepper, so both backends agree to rounding error.
 
 from __future__ import annotations
 
-import contextvars
 import math
 from collections import defaultdict
 from typing import TYPE_CHECKING
@@ -58,11 +57,6 @@ INTERPRETED = (StaticGain, Flip, WeightMatrix, ComponentMultiply, Projection)
 BLOCK = 64  # at most this many steps' noise is drawn at once
 NOISE_BLOCK_SAMPLES = 1 << 17  # samples per noise buffer (1 MB), at least one step's
 PARTS_BLOCK_SAMPLES = 1 << 20  # the same with parts on threads (one buffer of up to 8 MB)
-# a step's numpy code runs beside the interpreter only when both sides have at least this many
-# samples to work on (the numpy code: its inputs; the ops that run beside it: their lengths): a
-# handoff to a worker costs ~50 us here (two 1-D fields joined by a Resize ran 5x slower beside,
-# 69 vs 13 us per step; the agent, 25 k and 1.2 M samples: 1.79 vs 2.65 ms)
-BESIDE_MIN_SAMPLES = 10_000
 
 
 def numba_available() -> bool:
@@ -401,9 +395,6 @@ class NumbaStepper:
             for step in self.processing_steps
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
-        self.early_program = self.late_program = None
-        if self.per_step and (self.architecture.threads or usable_cores()) > 1:
-            self._split_around_numpy()
         # noise rows for a block of steps, drawn at once. One thread: two buffers of ~1 MB, the
         # steps read one while a worker draws into the other (handing a block to a worker costs
         # 40-100 us on a virtual machine, so blocks are long: on 100 x 1-D(100), blocks of 16-64
@@ -415,23 +406,6 @@ class NumbaStepper:
         rows = max(1, min(BLOCK, samples // max(1, self.noise_size)))
         buffers = 2 if self.parts == 1 else 1
         self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(buffers)]
-
-    def _split_around_numpy(self) -> None:
-        """The ops of a step that may run while its numpy code runs on a worker (they touch
-        no memory the numpy code writes and write none it reads; the numpy code is taken to
-        read every element's state and output) and the ops that follow it."""
-        from .op_effects import ahead_of_numpy
-
-        state = [(off, off + size) for table in (self.u, self.f) for off, size in table.values()]
-        outputs = [self.f[step.name] for step in self.processing_steps]
-        numpy_writes = [(off, off + size) for off, size in [*self.ext.values(), *outputs]]
-        ahead = ahead_of_numpy(self.ops, self.idx, self.M.size, state, numpy_writes)
-        numpy_samples = sum(np.asarray(source).size for source, _, _ in self.numpy_closures)
-        numpy_samples += sum(stack.size for _, stack, _ in self.lateral_views)
-        numpy_samples += sum(size for _, size in outputs)
-        if min(numpy_samples, int(self.ops[ahead, 3].sum())) >= BESIDE_MIN_SAMPLES:
-            self.early_program = (self.ops[ahead].copy(), self.fops[ahead].copy())
-            self.late_program = (self.ops[~ahead].copy(), self.fops[~ahead].copy())
 
     # -- translation helpers ---------------------------------------------------------------
     def program_constants(self, connections) -> None:
@@ -672,10 +646,7 @@ class NumbaStepper:
                         if i + 1 < len(blocks):
                             upcoming = self.noise_buffers[(i + 1) % 2][: blocks[i + 1]]
                             waiting = stream.fill_ahead(upcoming)
-                    if self.early_program is not None:
-                        for row in range(block):
-                            self._step_beside_numpy(noise[row : row + 1])
-                    elif self.per_step:
+                    if self.per_step:
                         for row in range(block):
                             self._numpy_phase()
                             self._interpret(noise[row : row + 1], 1)
@@ -728,27 +699,6 @@ class NumbaStepper:
         error = wait_for_all(jobs)
         if all(job.exception() is None for job in jobs):  # every part ran the whole block
             arch.step_count += steps
-        if error is not None:
-            raise error
-
-    def _step_beside_numpy(self, noise: np.ndarray) -> None:
-        """One step: the numpy code on a worker while this thread runs the ops that do not
-        wait for it, then the rest. An interruption before the rest leaves the state of the
-        step before (the early ops write inputs and scratch only)."""
-        from .numba_kernels import run_program
-
-        arch = self.architecture
-        clock = (arch._time_base, arch.step_count - arch._step_base, arch.dt)
-        # in the caller's context: numpy's error settings (np.errstate) are context variables
-        job = worker_pool().submit(contextvars.copy_context().run, self._numpy_phase)
-        try:
-            run_program(self.M, *self.early_program, self.idx, self.mats, noise, 1, *clock)
-        finally:  # the numpy code must not run on after this returns
-            error = wait_for_all([job])
-        if job.exception() is not None:
-            raise job.exception()
-        run_program(self.M, *self.late_program, self.idx, self.mats, noise, 1, *clock)
-        arch.step_count += 1
         if error is not None:
             raise error
 
