@@ -16,28 +16,76 @@ from intentio.world import World, load_scene
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_images_are_taken_every_vision_period_and_the_body_every_tick():
-    world = World(load_scene(ROOT / "examples/fig1/scene.yaml"), seed=0, width=128, height=96)
-    params = replace(AgentParameters(), vision_period=40.0)
-    agent = Agent(world, load_plan(ROOT / "examples/fig1/plan.yaml"), params, seed=0)
+def _agent(seed: int = 0, **changes) -> Agent:
+    world = World(load_scene(ROOT / "examples/fig1/scene.yaml"), seed=seed, width=128, height=96)
+    params = replace(AgentParameters(), **changes)
+    return Agent(world, load_plan(ROOT / "examples/fig1/plan.yaml"), params, seed=seed)
+
+
+def _state(agent: Agent) -> list[np.ndarray]:
+    return [np.array(e.activation, copy=True) for e in agent.arch if hasattr(e, "activation")]
+
+
+@pytest.mark.parametrize("latency", [0.0, 40.0])
+def test_images_are_taken_every_vision_period_and_the_body_every_tick(latency):
+    agent = _agent(vision_period=40.0, vision_latency=latency)
+    world = agent.world
     taken = []
-    observe = world.observe
+    observe, observe_later = world.observe, world.observe_later
 
     def counting(images: bool = True):
         taken.append(images)
         return observe(images=images)
 
-    world.observe = counting
+    def counting_later():
+        taken.append("image")
+        return observe_later()
+
+    world.observe, world.observe_later = counting, counting_later
     hue = "perception.fovea.hue"  # a retinal input the vision front end sets
-    seen = []
-    for _ in range(4):
+    seen, image_times = [], []
+    for _ in range(6):
         agent.step()
         seen.append(np.array(agent.arch[hue].value, copy=True))
+        image_times.append(agent.image_time_ms)
         assert agent.observation.rgb.shape == (96, 128, 3)  # the last picture stays at hand
-    assert taken == [True, False, True, False]
+    assert taken == [False, "image", False] * 3
     assert np.array_equal(seen[0], seen[1])  # held between pictures
     assert seen[0].any()  # the objects are seen
-    assert agent.arch.time == 80.0
+    assert agent.arch.time == 120.0
+    # the image the fields take: of this tick, or of the last vision tick (the first: its own)
+    expected = [0, 0, 40, 40, 80, 80] if latency == 0 else [0, 0, 0, 0, 40, 40]
+    assert image_times == pytest.approx(expected, abs=1e-9)
+
+
+def test_a_slow_vision_thread_changes_nothing():
+    """The delayed image reaches the fields at a fixed tick, however long the encoding takes:
+    an encoder slowed down by 50 ms per image (longer than a control period) gives the same
+    state bit for bit."""
+    import time
+
+    fast, slow = _agent(seed=2), _agent(seed=2)
+    assert fast.params.vision_latency == fast.params.vision_period > 0  # the default
+    encode = slow.vision.encode
+
+    def slowly(observation):
+        time.sleep(0.05)
+        return encode(observation)
+
+    slow.vision.encode = slowly
+    for _ in range(8):
+        fast.step()
+        slow.step()
+    assert slow.vision.timing["vision_wait"] > 0.1  # the loop did wait for the slow frames
+    for a, b in zip(_state(fast), _state(slow), strict=True):
+        assert np.array_equal(a, b)
+    fast.close()
+    slow.close()
+
+
+def test_vision_latency_is_none_or_one_vision_period():
+    with pytest.raises(ValueError, match="vision_latency"):
+        replace(AgentParameters(), vision_period=40.0, vision_latency=20.0)
 
 
 @pytest.mark.parametrize("changes", [{"vision_period": 30.0}, {"control_period": 12.0}])

@@ -86,6 +86,16 @@ DEFAULT_YAW = 0.0  # rad: the gripper's yaw at the start (fingers closing along 
 
 
 @dataclass(frozen=True)
+class EncodedImage:
+    """One camera image as the fields take it: the retinal features, the bare-table
+    evidence for scene memory, and perception's image-only inputs."""
+
+    features: object
+    vacancy: np.ndarray
+    inputs: object
+
+
+@dataclass(frozen=True)
 class AgentNetwork:
     """The sub-network handles of one agent architecture."""
 
@@ -298,7 +308,9 @@ class Agent:
         from intentio.dft.numba_stepper import numba_available
 
         from .io import encode_observation
+        from .io.vacancy import vacancy_evidence
         from .perception import PerceptionInterface
+        from .vision_stream import VisionStream
 
         p = params or AgentParameters()
         if seed is not None:
@@ -315,14 +327,34 @@ class Agent:
             self.arch, self.network.perception, fixation_height=p.fixation_height
         )
         retina, n_hue = tuple(p.perception.retina), p.perception.hue_samples
-        self._encode = lambda obs: encode_observation(obs, grid=retina, n_hue=n_hue)
+
+        def encode(obs) -> EncodedImage:  # on the vision thread: reads no field
+            features = encode_observation(obs, grid=retina, n_hue=n_hue)
+            vacancy = vacancy_evidence(features.table_xy, features.saliency, self.grid)
+            return EncodedImage(features, vacancy, self.interface.retinal_inputs(features))
+
+        self.vision = VisionStream(encode, delayed=p.vision_latency > 0)
         self._previous_body = None
         self.yaw = 0.0  # the gripper yaw last commanded (rad; the arm starts at 0)
         self.rest = tuple(float(v) for v in world.observe(images=False).ee_position)
         self.observation = None
         self.features = None
+        self._image: EncodedImage | None = None
+        self.image_time_ms: float | None = None  # when the image the fields hold was taken
         self._seen_at: float | None = None  # simulated time of the last camera image (ms)
-        self.timing = {"engine": 0.0, "render": 0.0, "encode": 0.0, "physics": 0.0}
+        self._timing = {"engine": 0.0, "sense": 0.0, "physics": 0.0}
+
+    @property
+    def timing(self) -> dict[str, float]:
+        """Wall seconds per part: ``engine``, ``sense`` (host-side sensor encoding every
+        tick), ``physics`` and ``vision_wait`` (waiting for a frame) on the loop's thread,
+        whose sum is its busy time; ``render`` and ``encode`` on the camera and vision
+        threads (beside the loop when ``vision_latency`` > 0)."""
+        return {**self._timing, **self.vision.timing}
+
+    def close(self) -> None:
+        """End the vision thread (the world is the caller's to close)."""
+        self.vision.close()
 
     def grasp_yaw(self) -> float:
         """The gripper yaw: the grasp network's yaw peak (across a long target, the fingers
@@ -342,29 +374,29 @@ class Agent:
         return self.arch.time - self._seen_at >= self.params.vision_period - 1e-9
 
     def sense(self) -> None:
-        """Observation -> every sensor input of the architecture. The camera image is taken
-        and encoded every ``vision_period``; between images the retinal features are held
-        while the body and the camera angles (gaze, camera speed) are sensed every tick."""
+        """Observation -> every sensor input of the architecture. A camera image is taken
+        every ``vision_period`` and reaches the fields ``vision_latency`` later; between
+        images the retinal features are held while the body and the camera angles (gaze,
+        camera speed) are sensed every tick."""
         import time
         from dataclasses import replace
 
-        from .io.vacancy import vacancy_evidence
         from .motor.interface import encode_body
 
         t0 = time.perf_counter()
-        fresh = self._vision_due()
-        obs = self.world.observe(images=fresh)
-        t1 = time.perf_counter()
-        if fresh:
-            features = self._encode(obs)
+        obs = self.world.observe(images=False)
+        if self._vision_due():
             self._seen_at = self.arch.time
-            self.arch[self.network.vacancy].value = vacancy_evidence(
-                features.table_xy, features.saliency, self.grid
-            )
-        else:  # the last picture, the body as it is now
-            features = self.features
-            obs = replace(obs, rgb=self.observation.rgb, depth=self.observation.depth)
-        self.interface.sense(features, obs)
+            t1 = time.perf_counter()
+            image_obs, self._image = self.vision.next(self.world)
+            self.image_time_ms = image_obs.time_ms
+            t0 += time.perf_counter() - t1  # the stream's own account (vision_wait)
+            self.arch[self.network.vacancy].value = self._image.vacancy
+        else:  # the last picture
+            image_obs = self.observation
+        obs = replace(obs, rgb=image_obs.rgb, depth=image_obs.depth)
+        features = self._image.features
+        self.interface.sense(features, obs, self._image.inputs)
         net, p = self.network, self.params
         values = encode_body(
             self.grid, p.motor, obs.ee_position, obs.gripper_opening, obs.holding,
@@ -374,8 +406,7 @@ class Agent:
         for name, element in net.motor_sensors.items():
             self.arch[element].value = values[name]
         self.observation, self.features = obs, features
-        self.timing["render"] += t1 - t0
-        self.timing["encode"] += time.perf_counter() - t1
+        self._timing["sense"] += time.perf_counter() - t0
 
     def step(self) -> None:
         """One control period of the closed loop."""
@@ -397,5 +428,5 @@ class Agent:
             ee_target=ee_target, gripper=command.gripper, camera=camera, yaw=self.grasp_yaw()
         )
         self.world.step(self.params.control_period)
-        self.timing["engine"] += t1 - t0
-        self.timing["physics"] += time.perf_counter() - t1
+        self._timing["engine"] += t1 - t0
+        self._timing["physics"] += time.perf_counter() - t1

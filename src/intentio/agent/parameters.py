@@ -988,16 +988,19 @@ class AgentParameters:
     """The whole agent: the sub-networks' parameter sets, the Euler step, the control period
     and the seed. One seed drives every noise source of the run (and nothing else)."""
 
-    # ms; tau >= 20 ms everywhere (dt / tau <= 0.25). 10 ms halves the engine's cost, and
-    # Figure 1 seed 1 succeeds with it, but on the merged agent seeds 0 and 3 stalled in their
-    # first search (no saccade after a mismatch), so 5 ms stays until the loop is retuned
-    dt: float = 5.0
+    # ms Euler step. 10 ms halves the engine's work per simulated second against 5 ms, with
+    # the two fast taus (perception's IOR, the behaviours' competition) at 20 ms below, so
+    # dt / tau <= 0.5 everywhere (the sub-networks' own defaults are for dt 5)
+    dt: float = 10.0
     control_period: float = 20.0  # ms: sense, think, act (the world's control period)
     # ms between camera images (a multiple of control_period); between images the retinal
-    # inputs are held and the body and camera angles are still sensed every period. 40 ms
-    # (25 Hz) makes the run ~1.3x faster and Figure 1 seed 1 succeeds, but it stalled seeds 0
-    # and 3 together with dt 10 ms; every tick (50 Hz) is what perception was tuned with
-    vision_period: float = 20.0
+    # inputs are held and the body and camera angles are still sensed every period: 25 Hz,
+    # a camera's rate, halves rendering and encoding against one image per period
+    vision_period: float = 40.0
+    # ms from taking an image to its reaching the fields: 0 (the loop waits for the image of
+    # this tick) or vision_period (the image of the last vision tick, drawn and encoded on a
+    # thread while the engine runs: a camera beside the architecture, as on the robot)
+    vision_latency: float = 40.0
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
@@ -1006,7 +1009,7 @@ class AgentParameters:
     # blurs to only ~1.2 in the CoS field, which with 3.5 stayed at -0.35 and the camera
     # waited on the banana for ever
     perception: PerceptionParameters = field(
-        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3)
+        default_factory=lambda: PerceptionParameters(gaze_amplitude=4.3, ior_tau=20.0)
     )
     scene_memory: SceneMemoryParameters = field(default_factory=SceneMemoryParameters)
     index_memory: IndexMemoryParameters = field(default_factory=IndexMemoryParameters)
@@ -1014,7 +1017,11 @@ class AgentParameters:
     # the footprint axis per object index, as the heights (one peak per written index)
     orientations: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
     relations: RelationParameters = field(default_factory=RelationParameters)
-    motor: MotorParameters = field(default_factory=MotorParameters)
+    motor: MotorParameters = field(
+        default_factory=lambda: MotorParameters(
+            behaviour=BehaviourParameters(tau_competition=20.0)
+        )
+    )
     grasp: GraspParameters = field(default_factory=GraspParameters)
     # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action
     roles_tau: float = 20.0
@@ -1046,3 +1053,8 @@ class AgentParameters:
                     f"AgentParameters: {name} ({value} ms) must be a positive whole multiple "
                     f"of {'dt' if name == 'control_period' else 'control_period'} ({unit} ms)"
                 )
+        if self.vision_latency not in (0.0, self.vision_period):
+            raise ValueError(
+                f"AgentParameters: vision_latency ({self.vision_latency} ms) must be 0 (the "
+                f"image of this tick) or vision_period ({self.vision_period} ms, the last image)"
+            )

@@ -241,8 +241,10 @@ def run_plan(
     satisfied, success = judge(plan, scene, truth, order, complete)
     for name, ok in satisfied.items():
         actions[name].satisfied = ok
+    agent.close()
     timing = {k: round(v, 3) for k, v in agent.timing.items()}
-    timing["rest"] = round(wall - sum(agent.timing.values()), 3)
+    loop = ("engine", "sense", "physics", "vision_wait")  # the loop's thread; the rest beside it
+    timing["rest"] = round(wall - sum(agent.timing[k] for k in loop), 3)
     try:
         overview = world.render_overview() if hasattr(world, "render_overview") else None
     except Exception:  # noqa: BLE001 - the overview is a picture, never a reason to fail

@@ -13,7 +13,11 @@ HELP = (
 
 
 def configure() -> str:
-    """Pick MUJOCO_GL (egl, else osmesa) unless the user chose one or a display exists."""
+    """Pick MUJOCO_GL (egl, else osmesa) unless the user chose one or a display exists.
+    Mesa's software rasteriser gets one thread unless the user chose otherwise: the small
+    images of the robot's camera gain nothing from more, and its threads would take the
+    cores from the engine and the vision encoder that run beside the camera."""
+    os.environ.setdefault("LP_NUM_THREADS", "1")
     if "MUJOCO_GL" in os.environ:
         return os.environ["MUJOCO_GL"]
     if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):

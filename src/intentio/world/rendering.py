@@ -1,5 +1,8 @@
 """One render pass per observation: colour and metric depth from the same frame.
 
+The scene is captured from the state (:meth:`RGBDCamera.capture`, no GL) apart from drawing
+it (:meth:`RGBDCamera.draw`), so that a camera thread can draw while the physics goes on.
+
 ``mujoco.Renderer`` renders colour and depth in two passes; reading both buffers after a
 single ``mjr_render`` halves the cost (the model disables multisampling, which would corrupt
 the depth buffer).
@@ -35,10 +38,18 @@ class RGBDCamera:
 
     def render(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """(rgb uint8 H x W x 3, depth float32 H x W) of the current state."""
-        self.gl.make_current()
+        self.capture(data)
+        return self.draw()
+
+    def capture(self, data: mujoco.MjData) -> None:
+        """Take the scene from ``data`` now (no GL: any thread); :meth:`draw` renders it."""
         mujoco.mjv_updateScene(
             self.model, data, self.option, None, self.camera, mujoco.mjtCatBit.mjCAT_ALL, self.scene
         )
+
+    def draw(self) -> tuple[np.ndarray, np.ndarray]:
+        """(rgb, depth) of the scene last captured, on the thread that made this camera."""
+        self.gl.make_current()
         mujoco.mjr_render(self.viewport, self.scene, self.context)
         mujoco.mjr_readPixels(self._rgb, self._depth, self.viewport, self.context)
         rgb = np.flipud(self._rgb).copy()

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import mujoco
@@ -78,9 +79,10 @@ class World:
         self._finger_q = [m.joint("finger_left").qposadr[0], m.joint("finger_right").qposadr[0]]
         self._cam_act = [m.actuator("camera_pan").id, m.actuator("camera_tilt").id]
         self._cam_q = [m.joint("camera_pan").qposadr[0], m.joint("camera_tilt").qposadr[0]]
-        self._pads = {m.geom("pad_left").id, m.geom("pad_right").id}
         self._pad_left, self._pad_right = m.geom("pad_left").id, m.geom("pad_right").id
         self._object_bodies = {m.body(f"obj:{n}").id: n for n in self.names}
+        self._is_object_body = np.zeros(m.nbody, bool)
+        self._is_object_body[list(self._object_bodies)] = True
         self._ee = m.site("ee").id
         self._camera = m.camera("eye").id
         self.data.qpos[self._arm_qadr] = HOME
@@ -95,7 +97,9 @@ class World:
         self.camera_target = self.camera_setpoint.copy()
         self.gripper = "open"
         self._renderers: dict[str, mujoco.Renderer] = {}
-        self._eye: RGBDCamera | None = None
+        self._eye: RGBDCamera | None = None  # made, drawn and freed on its own thread
+        self._camera_thread: ThreadPoolExecutor | None = None
+        self._frame: Future[Observation] | None = None
         self._since_control = CONTROL_PERIOD_MS  # control runs on the first step
 
     @classmethod
@@ -216,15 +220,35 @@ class World:
         if not images:
             rgb, depth = np.zeros((0, 0, 3), np.uint8), np.zeros((0, 0), np.float32)
             return self._observation(rgb, depth)
+        return self.observe_later().result()
+
+    def observe_later(self) -> Future[Observation]:
+        """The senses now, with the images drawn on the camera's own thread: the scene and
+        every other sense are taken at the call (stepping the world afterwards changes
+        nothing of them), the future gives the whole observation once the frame is drawn.
+        One frame at a time: a call waits until the previous frame is drawn."""
         if self._eye is None:
+            self._camera_thread = ThreadPoolExecutor(1, thread_name_prefix="intentio-camera")
             try:
-                self._eye = RGBDCamera(self.model, "eye", self.width, self.height)
+                self._eye = self._camera_thread.submit(
+                    RGBDCamera, self.model, "eye", self.width, self.height
+                ).result()
             except Exception as exc:  # noqa: BLE001 - any GL failure gets the same advice
                 from .gl import HELP
 
                 raise RuntimeError(f"cannot create a renderer ({exc}). {HELP}") from exc
-        rgb, depth = self._eye.render(self.data)
-        return self._observation(rgb, depth)
+        if self._frame is not None:
+            self._frame.result()
+        self._eye.capture(self.data)
+        senses = self._observation(np.zeros((0, 0, 3), np.uint8), np.zeros((0, 0), np.float32))
+        eye = self._eye
+
+        def develop() -> Observation:
+            rgb, depth = eye.draw()
+            return replace(senses, rgb=rgb, depth=depth)
+
+        self._frame = self._camera_thread.submit(develop)
+        return self._frame
 
     def _observation(self, rgb: np.ndarray, depth: np.ndarray) -> Observation:
         return Observation(
@@ -242,14 +266,17 @@ class World:
 
     def holding(self) -> bool:
         """Both finger pads touch the same object."""
-        touched: dict[int, set[int]] = {}
-        for contact in self.data.contact[: self.data.ncon]:
-            for pad, other in ((contact.geom1, contact.geom2), (contact.geom2, contact.geom1)):
-                if pad in self._pads:
-                    body = int(self.model.geom_bodyid[other])
-                    if body in self._object_bodies:
-                        touched.setdefault(body, set()).add(pad)
-        return any(len(p) == 2 for p in touched.values())
+        pairs = self.data.contact.geom  # (ncon, 2) geom ids
+        if not len(pairs):
+            return False
+        bodies = self.model.geom_bodyid[pairs]
+        on_object = self._is_object_body[bodies]
+        # per pad: the object bodies the other geom of its contacts belongs to
+        left = set(bodies[:, 1][(pairs[:, 0] == self._pad_left) & on_object[:, 1]])
+        left |= set(bodies[:, 0][(pairs[:, 1] == self._pad_left) & on_object[:, 0]])
+        right = set(bodies[:, 1][(pairs[:, 0] == self._pad_right) & on_object[:, 1]])
+        right |= set(bodies[:, 0][(pairs[:, 1] == self._pad_right) & on_object[:, 0]])
+        return bool(left & right)
 
     # -- evaluation only ----------------------------------------------------------------------
     def ground_truth(self) -> list[ObjectState]:
@@ -279,8 +306,9 @@ class World:
             r.close()
         self._renderers.clear()
         if self._eye is not None:
-            self._eye.close()
-            self._eye = None
+            self._camera_thread.submit(self._eye.close).result()
+            self._camera_thread.shutdown()
+            self._eye, self._frame = None, None
 
     # -- evaluation and test harness only (the agent never calls these) ----------------------
     def move_object(self, name: str, xy, yaw: float | None = None) -> None:

@@ -28,6 +28,7 @@ pan/tilt by :func:`intentio.world.camera.pan_tilt_towards` about the camera's pi
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
@@ -49,6 +50,39 @@ class RetinalFeatures(Protocol):
     height: np.ndarray  # (rows, cols), metres above the table
     shape: np.ndarray  # (rows, cols, len(SHAPES)) probabilities
     table_xy: np.ndarray  # (rows, cols, 2) metres, table frame (NaN: not on the table)
+
+
+@dataclass(frozen=True)
+class TableProjection:
+    """Where the samples of a retinal map land on the table grid: the (rows, cols) of the
+    samples that fall inside it, and which (flat) samples those are."""
+
+    cells: tuple[np.ndarray, np.ndarray]
+    inside: np.ndarray
+
+
+@dataclass(frozen=True)
+class ObjectFootprints:
+    """The objects under a retinal map (:meth:`PerceptionInterface.footprints`): which flat
+    samples lie on one, the object of each, and the grid cells of the objects' centres."""
+
+    on_object: np.ndarray
+    blob: np.ndarray
+    count: int
+    cells: tuple[np.ndarray, np.ndarray]
+    inside: np.ndarray
+
+
+@dataclass(frozen=True)
+class RetinalInputs:
+    """What one image gives the perception fields before any field output is read: the
+    sensor maps by sensor name, and the projections that carry the fovea's and the
+    periphery's field outputs onto the table while the image is held."""
+
+    fixed: dict[str, np.ndarray]
+    fovea: TableProjection
+    periphery: TableProjection
+    objects: ObjectFootprints | None
 
 
 class PerceptionInterface:
@@ -97,42 +131,57 @@ class PerceptionInterface:
                     f"encode with grid={tuple(p.retina)}, n_hue={p.hue_samples}"
                 )
 
-    def to_table(self, values: np.ndarray, table_xy: np.ndarray) -> np.ndarray:
-        """A retinal map on the table grid: per cell the largest value seen there."""
+    def projection(self, table_xy: np.ndarray) -> TableProjection:
+        """Where each sample of a retinal map with these table points lands on the grid."""
         seen = np.isfinite(table_xy).all(axis=-1).ravel()  # NaN: the ray missed the table
         xy = np.where(np.isfinite(table_xy), table_xy, 0.0)
         rows, cols = self.grid.to_samples(xy[..., 0], xy[..., 1])
         r, c = np.rint(rows).astype(int).ravel(), np.rint(cols).astype(int).ravel()
         inside = seen & (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
+        return TableProjection((r[inside], c[inside]), inside)
+
+    def to_table(self, values: np.ndarray, table_xy) -> np.ndarray:
+        """A retinal map on the table grid: per cell the largest value seen there.
+        ``table_xy``: the samples' table points, or their :meth:`projection`."""
+        where = table_xy if isinstance(table_xy, TableProjection) else self.projection(table_xy)
         out = np.zeros(self.grid.shape)
-        np.maximum.at(out, (r[inside], c[inside]), np.asarray(values, float).ravel()[inside])
+        np.maximum.at(out, where.cells, np.asarray(values, float).ravel()[where.inside])
         return grey_closing(out, size=(3, 3), mode="constant")
 
-    def place_of(
-        self, values: np.ndarray, table_xy: np.ndarray, object_xy: np.ndarray, covered: np.ndarray
-    ) -> np.ndarray:
-        """Where the attended object stands: ``values`` (the FVF) collected per object at its
-        footprint centre (``object_xy`` where ``covered``), each object's samples weighted by
-        its share of the mass, (mass / the largest mass) ** contrast, then spread to a spot of
-        ``place_sigma`` with peak = the object's largest weighted value. Without any covered
-        sample the FVF on the table (:meth:`to_table`) is the place."""
-        v = np.asarray(values, float).ravel()
+    def footprints(self, object_xy: np.ndarray, covered: np.ndarray) -> ObjectFootprints | None:
+        """The objects under a retinal map: per covered sample its object (footprint centre),
+        and where the centres lie on the grid; None when no sample is covered."""
         centres = np.asarray(object_xy, float).reshape(-1, 2)
         on_object = np.asarray(covered, bool).ravel() & np.isfinite(centres).all(axis=1)
         if not on_object.any():
-            return self.to_table(values, table_xy)
+            return None
         unique, blob = np.unique(centres[on_object], axis=0, return_inverse=True)
-        blob = blob.ravel()
-        mass = np.bincount(blob, v[on_object], minlength=len(unique))
-        share = (mass / max(mass.max(), self.params.place_min_mass)) ** self.params.place_contrast
-        strength = np.zeros(len(unique))
-        np.maximum.at(strength, blob, v[on_object])
-        strength *= share
         rows, cols = self.grid.to_samples(unique[:, 0], unique[:, 1])
         r, c = np.rint(rows).astype(int), np.rint(cols).astype(int)
         inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
+        return ObjectFootprints(on_object, blob.ravel(), len(unique), (r[inside], c[inside]), inside)
+
+    def place_of(
+        self, values: np.ndarray, table_xy, object_xy=None, covered=None, objects=None
+    ) -> np.ndarray:
+        """Where the attended object stands: ``values`` (the FVF) collected per object at its
+        footprint centre (``object_xy`` where ``covered``, or their :meth:`footprints`
+        ``objects``), each object's samples weighted by its share of the mass,
+        (mass / the largest mass) ** contrast, then spread to a spot of ``place_sigma`` with
+        peak = the object's largest weighted value. Without any covered sample the FVF on the
+        table (:meth:`to_table`) is the place."""
+        if objects is None and object_xy is not None:
+            objects = self.footprints(object_xy, covered)
+        if objects is None:
+            return self.to_table(values, table_xy)
+        v = np.asarray(values, float).ravel()[objects.on_object]
+        mass = np.bincount(objects.blob, v, minlength=objects.count)
+        share = (mass / max(mass.max(), self.params.place_min_mass)) ** self.params.place_contrast
+        strength = np.zeros(objects.count)
+        np.maximum.at(strength, objects.blob, v)
+        strength *= share
         impulses = np.zeros(self.grid.shape)
-        np.maximum.at(impulses, (r[inside], c[inside]), strength[inside])
+        np.maximum.at(impulses, objects.cells, strength[objects.inside])
         sigma = self.params.place_sigma
         spot = gaussian_filter(impulses, sigma, mode="constant") * (2 * np.pi * sigma**2)
         return np.minimum(spot, 1.0)
@@ -188,39 +237,49 @@ class PerceptionInterface:
         rows, cols = self.params.periphery
         return np.asarray(image, float).reshape(rows, k, cols, k, *image.shape[2:]).mean((1, 3))
 
-    def sense(self, features: RetinalFeatures, observation) -> None:
-        """Write every sensor input for the next control period."""
+    def retinal_inputs(self, features: RetinalFeatures) -> RetinalInputs:
+        """Everything :meth:`sense` writes that depends on the image alone (no field output,
+        no camera angle): computed once per image, on any thread (it reads no field)."""
         self.check(features)
         saliency = np.asarray(features.saliency, float)
         xy = np.asarray(features.table_xy, float)
         fovea = self.params.fovea_slices()
-        self._set("fovea.saliency", saliency[fovea])
+        fixed = {"fovea.saliency": saliency[fovea]}
         for name, image in (("hue", features.hue), ("shape", features.shape)):
-            self._set("periphery." + name, self.periphery(image))
-            self._set("fovea." + name, np.asarray(image)[fovea])
-        self._set("fovea.height", self.height_code(features.height[fovea], saliency[fovea]))
+            fixed["periphery." + name] = self.periphery(image)
+            fixed["fovea." + name] = np.asarray(image)[fovea]
+        fixed["fovea.height"] = self.height_code(features.height[fovea], saliency[fovea])
         axis = getattr(features, "blob_axis", None)
         elongation = getattr(features, "blob_elongation", None)
-        self._set(
-            "fovea.orientation",
-            self.orientation_code(
-                None if axis is None else np.asarray(axis)[fovea],
-                None if elongation is None else np.asarray(elongation)[fovea],
-                saliency[fovea],
-            ),
+        fixed["fovea.orientation"] = self.orientation_code(
+            None if axis is None else np.asarray(axis)[fovea],
+            None if elongation is None else np.asarray(elongation)[fovea],
+            saliency[fovea],
         )
+        whole = self.projection(xy)
         object_seen = (saliency >= self.params.object_fraction).astype(float)
-        self._set("table.saliency", self.to_table(object_seen, xy))
-        self._set("table.view", self.to_table(np.ones(saliency.shape), xy))
-        self._set("table.guidance", self.to_table(self._output("guidance"), self.periphery(xy)))
-        fvf = self._output("fvf")
-        self._set("attended_location", self.to_table(fvf, xy[fovea]))
-        if features.object_xy is None or features.blob_height is None:
-            self._set("attended_place", self.to_table(fvf, xy[fovea]))
-        else:
+        fixed["table.saliency"] = self.to_table(object_seen, whole)
+        fixed["table.view"] = self.to_table(np.ones(saliency.shape), whole)
+        objects = None
+        if features.object_xy is not None and features.blob_height is not None:
             covered = np.asarray(features.blob_height)[fovea] > 0
-            object_xy = np.asarray(features.object_xy, float)[fovea]
-            self._set("attended_place", self.place_of(fvf, xy[fovea], object_xy, covered))
+            objects = self.footprints(np.asarray(features.object_xy, float)[fovea], covered)
+        return RetinalInputs(
+            fixed, self.projection(xy[fovea]), self.projection(self.periphery(xy)), objects
+        )
+
+    def sense(
+        self, features: RetinalFeatures, observation, inputs: RetinalInputs | None = None
+    ) -> None:
+        """Write every sensor input for the next control period; ``inputs``: the features'
+        :meth:`retinal_inputs`, when already computed."""
+        inputs = inputs or self.retinal_inputs(features)
+        for name, value in inputs.fixed.items():
+            self._set(name, value)
+        self._set("table.guidance", self.to_table(self._output("guidance"), inputs.periphery))
+        fvf = self._output("fvf")
+        self._set("attended_location", self.to_table(fvf, inputs.fovea))
+        self._set("attended_place", self.place_of(fvf, inputs.fovea, objects=inputs.objects))
         self._set("table.gaze", self.gaze_input(observation))
         self._set("camera_motion", self.camera_speed(observation))
 

@@ -1,0 +1,57 @@
+"""Camera images and their encoding beside the engine.
+
+A camera and its driver run beside the neural architecture on a robot (cedar reads its
+camera on a thread of its own): while the fields integrate one control period, the next
+image is drawn and encoded. :class:`VisionStream` does that with a fixed schedule, so that
+the run does not depend on which thread is faster: an image taken at one vision tick
+reaches the fields at the next (``delayed``), one vision period late; without ``delayed``
+the caller waits for the image of this tick (the order of a loop on one thread). Either
+way the results are the same on any machine and for any load.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from typing import Generic, TypeVar
+
+Encoded = TypeVar("Encoded")
+
+
+class VisionStream(Generic[Encoded]):
+    """One image per call of :meth:`next`, taken from ``world`` and passed through
+    ``encode`` on the stream's thread. ``timing`` holds the seconds spent drawing
+    (``render``) and encoding (``encode``) on the threads that did it, and the caller's
+    seconds in :meth:`next` (``vision_wait``: taking the scene, waiting for a frame)."""
+
+    def __init__(self, encode: Callable[[object], Encoded], delayed: bool) -> None:
+        self.encode, self.delayed = encode, delayed
+        self._thread = ThreadPoolExecutor(1, thread_name_prefix="intentio-vision")
+        self._pending: Future | None = None
+        self.timing = {"render": 0.0, "encode": 0.0, "vision_wait": 0.0}
+
+    def _develop(self, frame: Future) -> tuple[object, Encoded, float, float]:
+        t0 = time.perf_counter()
+        observation = frame.result()
+        t1 = time.perf_counter()
+        encoded = self.encode(observation)
+        return observation, encoded, t1 - t0, time.perf_counter() - t1
+
+    def next(self, world) -> tuple[object, Encoded]:
+        """(observation with its images, its encoding): of the image taken now, or with
+        ``delayed`` of the one taken at the previous call (the first call: now)."""
+        t0 = time.perf_counter()
+        job = self._thread.submit(self._develop, world.observe_later())
+        ready = self._pending if (self.delayed and self._pending is not None) else job
+        self._pending = job if self.delayed else None
+        observation, encoded, drawing, encoding = ready.result()
+        self.timing["vision_wait"] += time.perf_counter() - t0
+        self.timing["render"] += drawing
+        self.timing["encode"] += encoding
+        return observation, encoded
+
+    def close(self) -> None:
+        """Finish the frame under way and end the thread."""
+        self._thread.shutdown(wait=True)
+        self._pending = None
