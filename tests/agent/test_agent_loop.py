@@ -26,9 +26,9 @@ def _state(agent: Agent) -> list[np.ndarray]:
     return [np.array(e.activation, copy=True) for e in agent.arch if hasattr(e, "activation")]
 
 
-@pytest.mark.parametrize("latency", [0.0, 40.0])
-def test_images_are_taken_every_vision_period_and_the_body_every_tick(latency):
-    agent = _agent(vision_period=40.0, vision_latency=latency)
+@pytest.mark.parametrize("pipelined", [False, True])
+def test_images_are_taken_every_vision_period_and_the_body_every_tick(pipelined):
+    agent = _agent(control_period=20.0, vision_period=40.0, pipelined_vision=pipelined)
     world = agent.world
     taken = []
     observe, observe_later = world.observe, world.observe_later
@@ -54,7 +54,7 @@ def test_images_are_taken_every_vision_period_and_the_body_every_tick(latency):
     assert seen[0].any()  # the objects are seen
     assert agent.arch.time == 120.0
     # the image the fields take: of this tick, or of the last vision tick (the first: its own)
-    expected = [0, 0, 40, 40, 80, 80] if latency == 0 else [0, 0, 0, 0, 40, 40]
+    expected = [0, 0, 0, 0, 40, 40] if pipelined else [0, 0, 40, 40, 80, 80]
     assert image_times == pytest.approx(expected, abs=1e-9)
 
 
@@ -65,7 +65,7 @@ def test_a_slow_vision_thread_changes_nothing():
     import time
 
     fast, slow = _agent(seed=2), _agent(seed=2)
-    assert fast.params.vision_latency == fast.params.vision_period > 0  # the default
+    assert fast.params.pipelined_vision  # the default
     encode = slow.vision.encode
 
     def slowly(observation):
@@ -81,11 +81,6 @@ def test_a_slow_vision_thread_changes_nothing():
         assert np.array_equal(a, b)
     fast.close()
     slow.close()
-
-
-def test_vision_latency_is_none_or_one_vision_period():
-    with pytest.raises(ValueError, match="vision_latency"):
-        replace(AgentParameters(), vision_period=40.0, vision_latency=20.0)
 
 
 @pytest.mark.parametrize("changes", [{"vision_period": 30.0}, {"control_period": 12.0}])

@@ -333,7 +333,7 @@ class Agent:
             vacancy = vacancy_evidence(features.table_xy, features.saliency, self.grid)
             return EncodedImage(features, vacancy, self.interface.retinal_inputs(features))
 
-        self.vision = VisionStream(encode, delayed=p.vision_latency > 0)
+        self.vision = VisionStream(encode, delayed=p.pipelined_vision)
         self._previous_body = None
         self.yaw = 0.0  # the gripper yaw last commanded (rad; the arm starts at 0)
         self.rest = tuple(float(v) for v in world.observe(images=False).ee_position)
@@ -349,7 +349,7 @@ class Agent:
         """Wall seconds per part: ``engine``, ``sense`` (host-side sensor encoding every
         tick), ``physics`` and ``vision_wait`` (waiting for a frame) on the loop's thread,
         whose sum is its busy time; ``render`` and ``encode`` on the camera and vision
-        threads (beside the loop when ``vision_latency`` > 0)."""
+        threads (beside the loop with ``pipelined_vision``)."""
         return {**self._timing, **self.vision.timing}
 
     def close(self) -> None:
@@ -375,7 +375,8 @@ class Agent:
 
     def sense(self) -> None:
         """Observation -> every sensor input of the architecture. A camera image is taken
-        every ``vision_period`` and reaches the fields ``vision_latency`` later; between
+        every ``vision_period`` and reaches the fields then or, with ``pipelined_vision``, one
+        vision period later; between
         images the retinal features are held while the body and the camera angles (gaze,
         camera speed) are sensed every tick."""
         import time

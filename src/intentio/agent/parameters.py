@@ -992,15 +992,17 @@ class AgentParameters:
     # the two fast taus (perception's IOR, the behaviours' competition) at 20 ms below, so
     # dt / tau <= 0.5 everywhere (the sub-networks' own defaults are for dt 5)
     dt: float = 10.0
-    control_period: float = 20.0  # ms: sense, think, act (the world's control period)
+    # ms: sense, think, act (the world servos the arm and camera every 20 ms in between):
+    # 25 Hz, a camera's rate, with one image per period; 20 ms (50 Hz) costs ~15 % more real
+    # time in the host's sensing and commands and gave the same Figure-1 runs (seeds 0-4)
+    control_period: float = 40.0
     # ms between camera images (a multiple of control_period); between images the retinal
-    # inputs are held and the body and camera angles are still sensed every period: 25 Hz,
-    # a camera's rate, halves rendering and encoding against one image per period
+    # inputs are held and the body and camera angles are still sensed every period
     vision_period: float = 40.0
-    # ms from taking an image to its reaching the fields: 0 (the loop waits for the image of
-    # this tick) or vision_period (the image of the last vision tick, drawn and encoded on a
-    # thread while the engine runs: a camera beside the architecture, as on the robot)
-    vision_latency: float = 40.0
+    # images drawn and encoded on a thread while the engine runs (a camera beside the
+    # architecture, as on the robot): each reaches the fields one vision period after it was
+    # taken. False: the loop waits for the image of this tick (one thread's order)
+    pipelined_vision: bool = True
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a
@@ -1053,8 +1055,3 @@ class AgentParameters:
                     f"AgentParameters: {name} ({value} ms) must be a positive whole multiple "
                     f"of {'dt' if name == 'control_period' else 'control_period'} ({unit} ms)"
                 )
-        if self.vision_latency not in (0.0, self.vision_period):
-            raise ValueError(
-                f"AgentParameters: vision_latency ({self.vision_latency} ms) must be 0 (the "
-                f"image of this tick) or vision_period ({self.vision_period} ms, the last image)"
-            )

@@ -104,6 +104,7 @@ class PerceptionInterface:
         self._height_centres = (np.arange(p.height_samples) + 0.5) * step
         self._height_sigma = p.height_code_sigma * step
         self._last_gaze: tuple[float, float, float] | None = None
+        self._written: RetinalInputs | None = None  # the image-only maps last written
         rows, cols = np.indices(self.grid.shape)
         self._rows, self._cols = rows, cols
 
@@ -274,8 +275,10 @@ class PerceptionInterface:
         """Write every sensor input for the next control period; ``inputs``: the features'
         :meth:`retinal_inputs`, when already computed."""
         inputs = inputs or self.retinal_inputs(features)
-        for name, value in inputs.fixed.items():
-            self._set(name, value)
+        if inputs is not self._written:  # a held image's maps are in the sensors already
+            for name, value in inputs.fixed.items():
+                self._set(name, value)
+            self._written = inputs
         self._set("table.guidance", self.to_table(self._output("guidance"), inputs.periphery))
         fvf = self._output("fvf")
         self._set("attended_location", self.to_table(fvf, inputs.fovea))
