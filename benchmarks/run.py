@@ -1,14 +1,17 @@
 """Real-time factor of the closed-loop Figure-1 run and where the wall time goes.
 
-    python benchmarks/run.py [--seeds 1 ...] [--max-time 200] [--vision-period 40]
-                             [--camera 256 192] [--dt 5]
+    python benchmarks/run.py [--seeds 1 ...] [--max-time 200] [--dt 10] [--control-period 40]
+                             [--vision-period 40] [--in-line] [--camera 256 192]
 
 Prints one row per seed (outcome, order, simulated s, wall s, real-time factor, CPU-time
-real-time factor) and, per simulated second, the wall time of each part: engine
-(``arch.run``), render (``World.observe``), encode (vision front end and sensor encodings),
-physics (commands + ``World.step``), rest (probes, read-outs, recording). The load average
-is printed with every row: on a shared machine the wall numbers grow with it, the CPU-time
-factor (process time, all threads) much less.
+real-time factor) and, per simulated second, the wall time of each part. On the loop's
+thread (these and the rest sum to the wall time): engine (``arch.run``), sense (host-side
+sensor encoding every period), physics (commands + ``World.step``), wait (taking the scene
+and waiting for a frame), rest (probes, read-outs, recording). Beside it, on the camera and
+vision threads (``--in-line``: the loop waits for them): render (drawing the camera image)
+and encode (vision front end, image-only perception maps, bare-table evidence). The load
+average is printed with every row: on a shared machine the wall numbers grow with it, the
+CPU-time factor (process time, all threads) much less.
 """
 
 from __future__ import annotations
@@ -23,7 +26,8 @@ from intentio.agent.parameters import AgentParameters
 from intentio.agent.run import CAMERA_SIZE, run_plan
 
 ROOT = Path(__file__).resolve().parents[1]
-PARTS = ("engine", "render", "encode", "physics", "rest")
+PARTS = ("engine", "sense", "physics", "vision_wait", "rest", "render", "encode")
+HEADINGS = ("engine", "sense", "physics", "wait", "rest", "render*", "encode*")
 
 
 def main() -> None:
@@ -33,16 +37,23 @@ def main() -> None:
     defaults = AgentParameters()
     parser.add_argument("--vision-period", type=float, default=defaults.vision_period)
     parser.add_argument("--dt", type=float, default=defaults.dt)
+    parser.add_argument("--control-period", type=float, default=defaults.control_period)
+    parser.add_argument("--in-line", action="store_true", help="no vision thread")
     parser.add_argument("--camera", type=int, nargs=2, default=list(CAMERA_SIZE))
     args = parser.parse_args()
-    params = replace(defaults, vision_period=args.vision_period, dt=args.dt)
+    params = replace(
+        defaults, vision_period=args.vision_period, dt=args.dt,
+        control_period=args.control_period, pipelined_vision=not args.in_line,
+    )  # fmt: skip
     plan, scene = ROOT / "examples/fig1/plan.yaml", ROOT / "examples/fig1/scene.yaml"
     camera = f"{args.camera[0]}x{args.camera[1]}"
+    vision = "on its own thread, one period late" if params.pipelined_vision else "in line"
     print(f"Figure-1 run, dt {params.dt} ms, control period {params.control_period} ms, "
-          f"vision every {params.vision_period} ms, camera {camera}")  # fmt: skip
+          f"vision every {params.vision_period} ms ({vision}), camera {camera}; "
+          "* = beside the loop's thread")  # fmt: skip
     print()
     print("| seed | ok | order | sim s | wall s | RTF | CPU RTF | load | "
-          + " | ".join(f"{k} s/sim s" for k in PARTS) + " |")  # fmt: skip
+          + " | ".join(f"{k} s/sim s" for k in HEADINGS) + " |")  # fmt: skip
     print("|" + "---:|" * (8 + len(PARTS)))
     for seed in args.seeds:
         load0 = os.getloadavg()[0]

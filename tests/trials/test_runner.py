@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import math
 from types import SimpleNamespace
 
 from conftest import SHORT
 
 from intentio.agent.evaluation import initial_positions
+from intentio.agent.parameters import AgentParameters
 from intentio.agent.run_result import Stall
 from intentio.plans import load_plan
 from intentio.trials import SweepOptions, plan_tasks, run_one
@@ -21,8 +23,12 @@ def test_run_one_writes_a_complete_run_directory_and_returns_its_row(fig1, tmp_p
                          load_scene(scene))  # fmt: skip
     row = run_one(task)
     assert row["status"] == "done" and row["error"] is None, row.get("error")
-    assert (row["success"], row["ended"], row["sim_time_s"]) == (False, "max_time", SHORT / 2)
-    assert row["failure_stage"] == "search" and "time limit of 0.5 s" in row["failure_message"]
+    period = AgentParameters().control_period / 1000.0  # a run stops on a whole period
+    limit = math.ceil(SHORT / 2 / period - 1e-9) * period
+    assert (row["success"], row["ended"]) == (False, "max_time")
+    assert row["sim_time_s"] == round(limit, 3)
+    assert row["failure_stage"] == "search"
+    assert f"time limit reached at {round(limit, 3):g} s" in row["failure_message"]
     run_dir = tmp_path / "runs" / "scene-seed1"
     assert json.loads((run_dir / "trial.json").read_text()) == row
     report = json.loads((run_dir / "report.json").read_text())
@@ -54,7 +60,7 @@ def test_failure_stages(fig1):
     close = Stall(12000.0, "A1", "grasp", "grab.close", {}, "no progress")
     assert _failure(result(stall=close), plan, scene, None)[1] == "grasp"
     ended = _failure(result(), plan, scene, ("A4", "relation", "search O6"))
-    assert ended[:3] == ("max_time", "relation", "A4") and "40 s reached" in ended[3]
+    assert ended[:3] == ("max_time", "relation", "A4") and "reached at 40 s" in ended[3]
     # complete, but nothing moved: A1's donut is not on the plate
     unmoved = {k: v for k, v in initial_positions(scene).items()}
     judged = _failure(result(complete=True, order=["A1", "A2", "A3", "A4"], objects=unmoved),

@@ -51,10 +51,10 @@ def _failure(result, plan, scene, final_stage) -> tuple[str, str | None, str | N
             return "complete", "relation", wrong[0][0], f"{wrong[0][0]}: {wrong[0][1].reason}"
         return "complete", "order", None, f"order {' '.join(result.order)} not allowed by plan"
     action, stage, behaviour = final_stage
-    limit = result.sim_time_ms / 1000.0
+    reached = result.sim_time_ms / 1000.0  # the limit, rounded up to whole control periods
     return (
         "max_time", refine_stage(stage, behaviour), action,
-        f"time limit of {limit:g} s reached: action {action or '-'}, {stage} ({behaviour})",
+        f"time limit reached at {reached:g} s: action {action or '-'}, {stage} ({behaviour})",
     )  # fmt: skip
 
 

@@ -87,13 +87,23 @@ def _event_lines(result: RunResult) -> list[str]:
     return lines + [""]
 
 
+BESIDE_THE_LOOP = ("render", "encode")  # on the camera and vision threads
+
+
 def _timing_lines(result: RunResult) -> list[str]:
     if not result.timing_s:
         return []
-    total = sum(result.timing_s.values()) or 1.0
+    loop = {k: v for k, v in result.timing_s.items() if k not in BESIDE_THE_LOOP}
+    total = sum(loop.values()) or 1.0
     lines = ["## Where the time went", "", "| part | wall time (s) | share |", "|---|---:|---:|"]
-    for part, seconds in sorted(result.timing_s.items(), key=lambda kv: -kv[1]):
+    for part, seconds in sorted(loop.items(), key=lambda kv: -kv[1]):
         lines.append(f"| {part} | {seconds:.2f} | {100 * seconds / total:.0f} % |")
+    beside = [(k, result.timing_s[k]) for k in BESIDE_THE_LOOP if k in result.timing_s]
+    for part, seconds in beside:
+        lines.append(f"| {part} (camera / vision thread) | {seconds:.2f} | beside |")
+    if beside:
+        lines += ["", "Shares are of the loop's thread; the camera image is drawn and encoded "
+                  "on threads of their own (`vision_wait`: the loop waiting for a frame)."]  # fmt: skip
     return lines + [""]
 
 
