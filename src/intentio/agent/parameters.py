@@ -1020,9 +1020,7 @@ class AgentParameters:
     orientations: HeightMemoryParameters = field(default_factory=HeightMemoryParameters)
     relations: RelationParameters = field(default_factory=RelationParameters)
     motor: MotorParameters = field(
-        default_factory=lambda: MotorParameters(
-            behaviour=BehaviourParameters(tau_competition=20.0)
-        )
+        default_factory=lambda: MotorParameters(behaviour=BehaviourParameters(tau_competition=20.0))
     )
     grasp: GraspParameters = field(default_factory=GraspParameters)
     # the Transport task waits for both roles: -5 + 2 per found role + 1.5 for the action

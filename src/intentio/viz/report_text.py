@@ -102,8 +102,9 @@ def _timing_lines(result: RunResult) -> list[str]:
     for part, seconds in beside:
         lines.append(f"| {part} (camera / vision thread) | {seconds:.2f} | beside |")
     if beside:
-        lines += ["", "Shares are of the loop's thread; the camera image is drawn and encoded "
-                  "on threads of their own (`vision_wait`: the loop waiting for a frame)."]  # fmt: skip
+        note = ("Shares are of the loop's thread; the camera image is drawn and encoded on "
+                "threads of their own (`vision_wait`: the loop waiting for a frame).")  # fmt: skip
+        lines += ["", note]
     return lines + [""]
 
 

@@ -160,7 +160,8 @@ class PerceptionInterface:
         rows, cols = self.grid.to_samples(unique[:, 0], unique[:, 1])
         r, c = np.rint(rows).astype(int), np.rint(cols).astype(int)
         inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
-        return ObjectFootprints(on_object, blob.ravel(), len(unique), (r[inside], c[inside]), inside)
+        cells = (r[inside], c[inside])
+        return ObjectFootprints(on_object, blob.ravel(), len(unique), cells, inside)
 
     def place_of(
         self, values: np.ndarray, table_xy, object_xy=None, covered=None, objects=None
