@@ -197,6 +197,35 @@ def test_same_seed_same_commands_bit_identical():
     assert np.array_equal(a.ee_position, b.ee_position) and a.pan == b.pan
 
 
+def test_an_observation_drawn_later_is_of_the_moment_it_was_taken():
+    """``observe_later`` takes the scene at the call: stepping the world (the camera and the
+    arm moving) while the camera thread draws changes nothing of the frame."""
+    worlds = [World(load_scene(FIG1), seed=3) for _ in range(2)]
+    for world in worlds:
+        world.command(ee_target=(0.1, 0.1, 0.05), camera=(-0.3, 0.8))
+        world.step(200)
+    now = worlds[0].observe()
+    later = worlds[1].observe_later()
+    worlds[1].step(400)  # the camera turns on: a frame taken now would differ
+    moved = worlds[1].observe()
+    frame = later.result()
+    assert np.array_equal(frame.rgb, now.rgb) and np.array_equal(frame.depth, now.depth)
+    assert frame.pan == now.pan and frame.time_ms == now.time_ms
+    assert not np.array_equal(moved.rgb, now.rgb)
+    assert moved.time_ms == pytest.approx(now.time_ms + 400)
+    for world in worlds:
+        world.close()
+
+
+def test_the_ik_orientation_error_is_numpys_cross_product_bit_for_bit():
+    from intentio.world.robot import rotation_error
+
+    rng = np.random.default_rng(0)
+    for _ in range(2000):
+        a, b = rng.normal(size=(3, 3)), rng.normal(size=(3, 3))
+        assert np.array_equal(rotation_error(a, b), 0.5 * np.cross(a.T, b.T).sum(axis=0))
+
+
 def test_step_needs_whole_physics_steps():
     world = World(load_scene(FIG1))
     with pytest.raises(ValueError, match="multiple of 2.0 ms"):

@@ -29,6 +29,19 @@ def target_rotation(yaw: float) -> np.ndarray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
+def rotation_error(current: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """Half the sum of the cross products of the frames' corresponding axes (columns): the
+    orientation error of damped-least-squares IK. The same floating-point operations in the
+    same order as ``0.5 * np.cross(current.T, wanted.T).sum(axis=0)``, on Python floats:
+    ~15x faster for one 3 x 3 pair, and this runs every IK iteration."""
+    a, b = current.tolist(), wanted.tolist()  # a[k][i]: component k of axis i
+    total = []
+    for j, k in ((1, 2), (2, 0), (0, 1)):
+        terms = [a[j][i] * b[k][i] - a[k][i] * b[j][i] for i in range(3)]
+        total.append(0.5 * ((terms[0] + terms[1]) + terms[2]))
+    return np.array(total)
+
+
 def _wrapped(angle: float) -> float:
     """``angle`` wrapped into [-pi, pi)."""
     return (angle + math.pi) % (2 * math.pi) - math.pi
@@ -68,7 +81,7 @@ class ArmIK:
             mujoco.mj_comPos(m, d)
             current = d.site_xmat[self.site].reshape(3, 3)
             error_p = position - d.site_xpos[self.site]
-            error_r = 0.5 * np.cross(current.T, rotation.T).sum(axis=0)
+            error_r = rotation_error(current, rotation)
             if error_p @ error_p < 4e-8 and error_r @ error_r < 4e-6 and iteration:
                 break
             mujoco.mj_jacSite(m, d, self.jacp, self.jacr, self.site)
