@@ -77,6 +77,7 @@ from .motor import Motor, build_motor
 from .motor.interface import BODY_SENSORS
 from .parameters import AgentParameters
 from .perception import Perception, build_perception, concept_to_hue
+from .perception.interface import RetinalFeatures, RetinalInputs
 from .ports import InputPort, OutputPort, wire
 from .relations import Relations, build_relations, relation_selection
 from .scene_memory import SceneMemory, build_scene_memory, recall_on_table_grid
@@ -90,9 +91,9 @@ class EncodedImage:
     """One camera image as the fields take it: the retinal features, the bare-table
     evidence for scene memory, and perception's image-only inputs."""
 
-    features: object
+    features: RetinalFeatures
     vacancy: np.ndarray
-    inputs: object
+    inputs: RetinalInputs
 
 
 @dataclass(frozen=True)
@@ -375,8 +376,8 @@ class Agent:
 
     def sense(self) -> None:
         """Observation -> every sensor input of the architecture. A camera image is taken
-        every ``vision_period`` and reaches the fields then or, with ``pipelined_vision``, one
-        vision period later; between
+        every ``vision_period`` and reaches the fields then or, with ``pipelined_vision``,
+        one vision period later (drawn and encoded on other threads meanwhile); between
         images the retinal features are held while the body and the camera angles (gaze,
         camera speed) are sensed every tick."""
         import time
