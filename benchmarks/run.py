@@ -49,8 +49,8 @@ def main() -> None:
     camera = f"{args.camera[0]}x{args.camera[1]}"
     vision = "on its own thread, one period late" if params.pipelined_vision else "in line"
     print(f"Figure-1 run, dt {params.dt} ms, control period {params.control_period} ms, "
-          f"vision every {params.vision_period} ms ({vision}), camera {camera}; "
-          "* = beside the loop's thread")  # fmt: skip
+          f"vision every {params.vision_period} ms ({vision}), camera {camera}; * = on the "
+          "camera and vision threads (in line: inside wait)")  # fmt: skip
     print()
     print("| seed | ok | order | sim s | wall s | RTF | CPU RTF | load | "
           + " | ".join(f"{k} s/sim s" for k in HEADINGS) + " |")  # fmt: skip

@@ -87,3 +87,32 @@ def test_a_slow_vision_thread_changes_nothing():
 def test_periods_must_be_whole_multiples(changes):
     with pytest.raises(ValueError, match="whole multiple"):
         replace(AgentParameters(), **changes)
+
+
+def test_an_agent_is_freed_when_dropped():
+    """No reference cycle through the vision thread's encoder: the architecture, the world
+    and their threads go with the last reference, not at some later garbage collection."""
+    import gc
+    import weakref
+
+    agent = _agent()
+    agent.step()
+    gone = weakref.ref(agent)
+    gc.disable()
+    try:
+        del agent
+        assert gone() is None
+    finally:
+        gc.enable()
+
+
+def test_a_video_gets_a_frame_per_100_ms_of_simulated_time():
+    """video.mp4 plays at 10 frames per second: one frame for every 100 ms simulated,
+    whatever the control period (with 40 ms a test for whole 100 ms kept one in 200 ms)."""
+    from intentio.agent.run import run_plan
+
+    plan, scene = ROOT / "examples/fig1/plan.yaml", ROOT / "examples/fig1/scene.yaml"
+    result = run_plan(plan, scene, seed=0, max_time_s=1.0, video=True, camera_size=(128, 96))
+    assert result.sim_time_ms == pytest.approx(1000.0)
+    assert len(result.frames) == 11  # at 40, 120, 200, ..., 920 and 1000 ms
+    assert result.frames[0].shape == (96, 128, 3)

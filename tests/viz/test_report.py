@@ -247,7 +247,7 @@ def test_video_frames_show_fields_as_the_robot_sees_the_table(run_parts):
     assert row < GRID.rows / 4 and col < GRID.cols / 4
 
 
-def test_the_time_table_shares_the_loops_thread_and_lists_the_vision_threads_beside(run_parts):
+def test_the_time_table_shares_the_loops_thread_and_lists_the_vision_threads_apart(run_parts):
     from intentio.viz.report_text import _timing_lines
 
     timing = {"engine": 6.0, "sense": 1.0, "physics": 2.0, "vision_wait": 0.5, "rest": 0.5,
@@ -255,5 +255,5 @@ def test_the_time_table_shares_the_loops_thread_and_lists_the_vision_threads_bes
     lines = _timing_lines(replace(make_result(run_parts), timing_s=timing))
     rows = {line.split(" | ")[0].lstrip("| "): line for line in lines if line.startswith("| ")}
     assert rows["engine"].endswith("| 6.00 | 60 % |")  # of the loop's 10 s, not of all 20 s
-    assert rows["render (camera / vision thread)"].endswith("| 3.00 | beside |")
-    assert rows["encode (camera / vision thread)"].endswith("| 7.00 | beside |")
+    assert rows["render (camera / vision thread)"].endswith("| 3.00 | own thread |")
+    assert rows["encode (camera / vision thread)"].endswith("| 7.00 | own thread |")

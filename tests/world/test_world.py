@@ -217,6 +217,58 @@ def test_an_observation_drawn_later_is_of_the_moment_it_was_taken():
         world.close()
 
 
+def test_a_world_dropped_without_close_ends_its_camera_thread():
+    """Its GL context is freed on the thread it is current on (freed from another thread it
+    stayed allocated: ~80 MB per world)."""
+    import gc
+    import threading
+
+    def cameras() -> int:
+        return sum(t.name.startswith("intentio-camera") for t in threading.enumerate())
+
+    before = cameras()
+    world = World(load_scene(FIG1), seed=3)
+    world.observe()
+    eye = world._eye  # kept: without the finalizer its thread and context would stay
+    assert cameras() == before + 1 and eye.camera is not None
+    del world
+    gc.collect()
+    assert cameras() == before and eye.camera is None
+
+
+def test_with_a_window_system_backend_the_camera_draws_in_line(monkeypatch):
+    """GLFW's windows belong to the main thread: no camera thread then, the same images."""
+    import threading
+
+    threaded = World(load_scene(FIG1), seed=3)
+    expected = threaded.observe()
+    threaded.close()
+    monkeypatch.setenv("MUJOCO_GL", "glfw")  # read when the camera is made (GL stays as loaded)
+    before = {t.ident for t in threading.enumerate()}
+    world = World(load_scene(FIG1), seed=3)
+    got = world.observe_later().result()
+    assert {t.ident for t in threading.enumerate()} <= before  # no new thread
+    assert np.array_equal(got.rgb, expected.rgb) and np.array_equal(got.depth, expected.depth)
+    world.close()
+
+
+def test_a_frame_that_failed_does_not_break_the_next_one(monkeypatch):
+    world = World(load_scene(FIG1), seed=3)
+    good = world.observe()
+    camera = world._eye.camera
+    draw = camera.draw
+
+    def broken():
+        raise RuntimeError("GL lost")
+
+    monkeypatch.setattr(camera, "draw", broken)
+    with pytest.raises(RuntimeError, match="GL lost"):
+        world.observe()
+    monkeypatch.setattr(camera, "draw", draw)
+    assert np.array_equal(world.observe().rgb, good.rgb)
+    world.close()
+
+
 def test_the_ik_orientation_error_is_numpys_cross_product_bit_for_bit():
     from intentio.world.robot import rotation_error
 

@@ -328,11 +328,12 @@ class Agent:
             self.arch, self.network.perception, fixation_height=p.fixation_height
         )
         retina, n_hue = tuple(p.perception.retina), p.perception.hue_samples
+        grid, interface = self.grid, self.interface  # not self: no cycle through the stream
 
         def encode(obs) -> EncodedImage:  # on the vision thread: reads no field
             features = encode_observation(obs, grid=retina, n_hue=n_hue)
-            vacancy = vacancy_evidence(features.table_xy, features.saliency, self.grid)
-            return EncodedImage(features, vacancy, self.interface.retinal_inputs(features))
+            vacancy = vacancy_evidence(features.table_xy, features.saliency, grid)
+            return EncodedImage(features, vacancy, interface.retinal_inputs(features))
 
         self.vision = VisionStream(encode, delayed=p.pipelined_vision)
         self._previous_body = None

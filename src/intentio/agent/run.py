@@ -28,6 +28,8 @@ from .motor import SEQUENCE
 from .parameters import AgentParameters
 from .run_result import ActionRecord, RunResult, Snapshot, Stall
 
+VIDEO_FRAME_MS = 100.0  # simulated ms per frame of video.mp4 (10 frames per second)
+
 CAMERA_SIZE = (256, 192)  # the vision front end's recommended render size
 PROGRESS = {"action_done", "match", "relation_cos", "cos", "index_memory_write", "saccade"}
 
@@ -145,7 +147,23 @@ def run_plan(
     the agent."""
     plan, scene = load_plan(Path(plan_path)), load_scene(Path(scene_path))
     world = World(scene, seed=seed, width=camera_size[0], height=camera_size[1])
-    agent = Agent(world, plan, params, seed=seed)
+    try:  # the agent's vision thread and the world's camera end whatever happens
+        agent = Agent(world, plan, params, seed=seed)
+        try:
+            return _perform(
+                plan_path, scene_path, plan, scene, seed, world, agent, max_time_s, video,
+                progress, stall_ms, settle_ms, failure_ms, harness,
+            )  # fmt: skip
+        finally:
+            agent.close()
+    finally:
+        world.close()
+
+
+def _perform(
+    plan_path, scene_path, plan, scene, seed, world, agent, max_time_s, video, progress,
+    stall_ms, settle_ms, failure_ms, harness,
+) -> RunResult:  # fmt: skip
     net = agent.network
     log = EventLog()
     probes = _probes(agent)
@@ -165,6 +183,7 @@ def run_plan(
     failure = net.perception.outputs["failure"].element
     stall = None
     interrupted = False
+    next_frame_ms = 0.0
     try:
         while agent.arch.time < max_time_s * 1000.0:
             agent.step()
@@ -204,8 +223,9 @@ def run_plan(
                             shape=io.attended_shape(),
                             height=None if height is None else round(height, 3),
                         )
-            if video and int(now) % 100 == 0:
+            if video and now >= next_frame_ms - 1e-9:  # one frame per VIDEO_FRAME_MS
                 frames.append(agent.observation.rgb.copy())
+                next_frame_ms += VIDEO_FRAME_MS * (1 + (now - next_frame_ms) // VIDEO_FRAME_MS)
             if progress is not None:
                 elapsed = time.perf_counter() - start
                 progress(now, describe(agent), now / 1000.0 / max(elapsed, 1e-9))
@@ -241,7 +261,7 @@ def run_plan(
     satisfied, success = judge(plan, scene, truth, order, complete)
     for name, ok in satisfied.items():
         actions[name].satisfied = ok
-    agent.close()
+    agent.close()  # its thread done: the timing is final
     timing = {k: round(v, 3) for k, v in agent.timing.items()}
     loop = ("engine", "sense", "physics", "vision_wait")  # the loop's thread; the rest beside it
     timing["rest"] = round(wall - sum(agent.timing[k] for k in loop), 3)

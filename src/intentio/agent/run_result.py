@@ -79,7 +79,7 @@ class RunResult:
     success: bool  # every action satisfied, in an allowed order, and complete
     sim_time_ms: float
     wall_time_s: float
-    timing_s: dict[str, float] = field(default_factory=dict)  # engine, render, physics, rest
+    timing_s: dict[str, float] = field(default_factory=dict)  # Agent.timing and the rest
     stall: Stall | None = None
     interrupted: bool = False  # Ctrl-C
     version: str = ""

@@ -21,9 +21,10 @@ Encoded = TypeVar("Encoded")
 
 class VisionStream(Generic[Encoded]):
     """One image per call of :meth:`next`, taken from ``world`` and passed through
-    ``encode`` on the stream's thread. ``timing`` holds the seconds spent drawing
-    (``render``) and encoding (``encode``) on the threads that did it, and the caller's
-    seconds in :meth:`next` (``vision_wait``: taking the scene, waiting for a frame)."""
+    ``encode`` on the stream's thread. ``timing`` holds the seconds the stream's thread
+    waited for each frame to be drawn (``render``) and spent encoding it (``encode``), and
+    the caller's seconds in :meth:`next` (``vision_wait``: taking the scene, waiting for a
+    frame). Images are counted when the caller takes them."""
 
     def __init__(self, encode: Callable[[object], Encoded], delayed: bool) -> None:
         self.encode, self.delayed = encode, delayed
@@ -44,8 +45,8 @@ class VisionStream(Generic[Encoded]):
         t0 = time.perf_counter()
         job = self._thread.submit(self._develop, world.observe_later())
         ready = self._pending if (self.delayed and self._pending is not None) else job
-        self._pending = job if self.delayed else None
         observation, encoded, drawing, encoding = ready.result()
+        self._pending = job if self.delayed else None  # after the wait: an error keeps it
         self.timing["vision_wait"] += time.perf_counter() - t0
         self.timing["render"] += drawing
         self.timing["encode"] += encoding

@@ -100,10 +100,11 @@ def _timing_lines(result: RunResult) -> list[str]:
         lines.append(f"| {part} | {seconds:.2f} | {100 * seconds / total:.0f} % |")
     beside = [(k, result.timing_s[k]) for k in BESIDE_THE_LOOP if k in result.timing_s]
     for part, seconds in beside:
-        lines.append(f"| {part} (camera / vision thread) | {seconds:.2f} | beside |")
+        lines.append(f"| {part} (camera / vision thread) | {seconds:.2f} | own thread |")
     if beside:
-        note = ("Shares are of the loop's thread; the camera image is drawn and encoded on "
-                "threads of their own (`vision_wait`: the loop waiting for a frame).")  # fmt: skip
+        note = ("Shares are of the loop's thread. The camera image is drawn and encoded on "
+                "threads of their own: beside the loop with `pipelined_vision` (the default), "
+                "else the loop waits for them (`vision_wait`).")  # fmt: skip
         lines += ["", note]
     return lines + [""]
 

@@ -10,8 +10,16 @@ the depth buffer).
 
 from __future__ import annotations
 
+import os
+import threading
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from typing import TypeVar
+
 import mujoco
 import numpy as np
+
+Result = TypeVar("Result")
 
 
 class RGBDCamera:
@@ -61,3 +69,41 @@ class RGBDCamera:
         """Release the GL resources."""
         self.context.free()
         self.gl.free()
+
+
+class CameraThread:
+    """An :class:`RGBDCamera` made, drawn and freed on one thread of its own, so that frames
+    are drawn while the caller goes on (a GL context belongs to the thread it is current on).
+    With a window-system backend (GLFW: ``MUJOCO_GL`` unset with a display, or ``glfw``),
+    whose windows belong to the main thread, everything runs in line instead."""
+
+    def __init__(self, model: mujoco.MjModel, camera: str, width: int, height: int) -> None:
+        in_line = os.environ.get("MUJOCO_GL") not in ("egl", "osmesa")
+        self._thread = None if in_line else ThreadPoolExecutor(1, "intentio-camera")
+        self._ident = self.submit(threading.get_ident).result()
+        try:
+            self.camera = self.submit(RGBDCamera, model, camera, width, height).result()
+        except BaseException:
+            self.close()
+            raise
+
+    def submit(self, job: Callable[..., Result], *args) -> Future[Result]:
+        """Run ``job(*args)`` on the camera's thread (in line: now)."""
+        if self._thread is not None:
+            return self._thread.submit(job, *args)
+        done: Future[Result] = Future()
+        try:
+            done.set_result(job(*args))
+        except Exception as exc:  # noqa: BLE001 - handed to the caller as the thread would
+            done.set_exception(exc)
+        return done
+
+    def close(self) -> None:
+        """Free the GL resources on their thread and end the thread (idempotent)."""
+        camera, self.camera = getattr(self, "camera", None), None
+        on_it = threading.get_ident() == self._ident  # e.g. a garbage collection it ran
+        if camera is not None:
+            camera.close() if on_it else self.submit(camera.close).result()
+        if self._thread is not None:
+            self._thread.shutdown(wait=not on_it)
+            self._thread = None

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import math
 import os
-from concurrent.futures import Future, ThreadPoolExecutor
+import weakref
+from concurrent.futures import Future
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -14,7 +15,7 @@ import numpy as np
 from .assets import ARM_JOINTS, CAMERA_FOVY, CAMERA_MAST, FINGER_TRAVEL, HOME, build_mjcf
 from .camera import CameraPose, Intrinsics, pan_tilt_towards
 from .palette import COLOURS
-from .rendering import RGBDCamera
+from .rendering import CameraThread
 from .robot import ArmController, ArmLimits
 from .scene import Scene, load_scene
 
@@ -97,8 +98,7 @@ class World:
         self.camera_target = self.camera_setpoint.copy()
         self.gripper = "open"
         self._renderers: dict[str, mujoco.Renderer] = {}
-        self._eye: RGBDCamera | None = None  # made, drawn and freed on its own thread
-        self._camera_thread: ThreadPoolExecutor | None = None
+        self._eye: CameraThread | None = None  # the robot's camera, on its own thread
         self._frame: Future[Observation] | None = None
         self._since_control = CONTROL_PERIOD_MS  # control runs on the first step
 
@@ -228,26 +228,27 @@ class World:
         nothing of them), the future gives the whole observation once the frame is drawn.
         One frame at a time: a call waits until the previous frame is drawn."""
         if self._eye is None:
-            self._camera_thread = ThreadPoolExecutor(1, thread_name_prefix="intentio-camera")
             try:
-                self._eye = self._camera_thread.submit(
-                    RGBDCamera, self.model, "eye", self.width, self.height
-                ).result()
+                self._eye = CameraThread(self.model, "eye", self.width, self.height)
             except Exception as exc:  # noqa: BLE001 - any GL failure gets the same advice
                 from .gl import HELP
 
                 raise RuntimeError(f"cannot create a renderer ({exc}). {HELP}") from exc
-        if self._frame is not None:
-            self._frame.result()
-        self._eye.capture(self.data)
+            # a world dropped without close() frees its context on the camera's thread (freed
+            # from another thread, the context stays allocated: ~80 MB per world)
+            weakref.finalize(self, self._eye.close).atexit = False
+        frame, self._frame = self._frame, None
+        if frame is not None:
+            frame.exception()  # wait for the previous frame (its error was its caller's)
+        camera = self._eye.camera
+        camera.capture(self.data)
         senses = self._observation(np.zeros((0, 0, 3), np.uint8), np.zeros((0, 0), np.float32))
-        eye = self._eye
 
         def develop() -> Observation:
-            rgb, depth = eye.draw()
+            rgb, depth = camera.draw()
             return replace(senses, rgb=rgb, depth=depth)
 
-        self._frame = self._camera_thread.submit(develop)
+        self._frame = self._eye.submit(develop)
         return self._frame
 
     def _observation(self, rgb: np.ndarray, depth: np.ndarray) -> Observation:
@@ -306,8 +307,7 @@ class World:
             r.close()
         self._renderers.clear()
         if self._eye is not None:
-            self._camera_thread.submit(self._eye.close).result()
-            self._camera_thread.shutdown()
+            self._eye.close()
             self._eye, self._frame = None, None
 
     # -- evaluation and test harness only (the agent never calls these) ----------------------

@@ -14,8 +14,10 @@ Per control tick :meth:`PerceptionInterface.sense` writes
   (a sensor map), the ``guidance`` field's output (-> ``table.guidance``) and the FVF's output
   (-> ``attended_location``), and the camera's footprint itself (ones, -> ``table.view``: the
   table in view, the explore field's memory of where the camera has looked). The two field
-  outputs are those of the previous tick (one control
-  period, 20 ms, of delay), as a coupling with a pose-dependent weight matrix would give;
+  outputs are those of the previous tick (one control period of delay), as a coupling with a
+  pose-dependent weight matrix would give. What depends on the image alone (the retinal maps,
+  the saliency and footprint on the table, where each sample lands) is
+  :meth:`PerceptionInterface.retinal_inputs`, computed once per image on any thread;
 * the sensed gaze point: where the optical axis meets the plane at the fixation height, as a
   unit Gaussian on the table grid (the saccade CoS field's sensor input);
 * the camera's angular speed (rad/s) between the last two observations.
