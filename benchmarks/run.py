@@ -26,8 +26,8 @@ from intentio.agent.parameters import AgentParameters
 from intentio.agent.run import CAMERA_SIZE, run_plan
 
 ROOT = Path(__file__).resolve().parents[1]
-PARTS = ("engine", "sense", "physics", "vision_wait", "rest", "render", "encode")
-HEADINGS = ("engine", "sense", "physics", "wait", "rest", "render*", "encode*")
+PARTS = ("engine", "sense", "vision_wait", "physics_wait", "rest", "physics", "render", "encode")
+HEADINGS = ("engine", "sense", "wait", "physics wait", "rest", "physics*", "render*", "encode*")
 
 
 def main() -> None:

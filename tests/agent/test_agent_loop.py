@@ -1,4 +1,5 @@
-"""The Agent's loop timing: camera images every ``vision_period``, the body every tick."""
+"""The Agent's loop timing: camera images every ``vision_period``, the body every tick, the
+motor command of a period read at its start while the world moves beside the engine."""
 
 from __future__ import annotations
 
@@ -79,6 +80,55 @@ def test_a_slow_vision_thread_changes_nothing():
     assert slow.vision.timing["vision_wait"] > 0.1  # the loop did wait for the slow frames
     for a, b in zip(_state(fast), _state(slow), strict=True):
         assert np.array_equal(a, b)
+    fast.close()
+    slow.close()
+
+
+@pytest.mark.parametrize("pipelined", [False, True])
+def test_the_command_of_a_period_comes_from_the_fields_at_its_start_when_pipelined(pipelined):
+    agent = _agent(pipelined_motor=pipelined)
+    world, period = agent.world, agent.params.control_period
+    read_at = []
+    command = world.command
+
+    def reading(**kwargs):
+        read_at.append((agent.arch.time, world.time_ms))
+        return command(**kwargs)
+
+    world.command = reading
+    for _ in range(3):
+        agent.step()
+    # pipelined: fields and world at the period's start (the world moves while the fields
+    # integrate); in line: the fields' end of the period drives the world over that period
+    lag = 0.0 if pipelined else period
+    expected = [(k * period + lag, k * period) for k in range(3)]
+    assert np.allclose(read_at, expected, atol=1e-9), read_at
+    assert world.time_ms == pytest.approx(3 * period) == agent.arch.time
+    assert agent.timing["physics"] > 0
+    agent.close()
+
+
+def test_a_slow_world_changes_nothing():
+    """The world moves on its own thread for one control period while the engine runs; a
+    world slowed down by 30 ms per period gives the same agent and world state bit for bit."""
+    import time
+
+    fast, slow = _agent(seed=3), _agent(seed=3)
+    assert fast.params.pipelined_motor  # the default
+    step = slow.world.step
+
+    def slowly(duration_ms):
+        time.sleep(0.03)
+        step(duration_ms)
+
+    slow.world.step = slowly
+    for _ in range(8):
+        fast.step()
+        slow.step()
+    assert slow.timing["physics_wait"] > 0.05  # the loop did wait for the slow world
+    for a, b in zip(_state(fast), _state(slow), strict=True):
+        assert np.array_equal(a, b)
+    assert np.array_equal(fast.world.data.qpos, slow.world.data.qpos)
     fast.close()
     slow.close()
 

@@ -1,4 +1,5 @@
-"""Independent sub-networks stepped on threads of their own: the same run as on one thread."""
+"""Sub-networks stepped on threads of their own, and one network sharing each step between
+threads: the same run as on one thread."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import pytest
 from intentio.dft import (
     Architecture,
     ComponentMultiply,
+    FieldConvolution,
     Flip,
     GaussInput,
     GaussKernel,
@@ -21,7 +23,12 @@ from intentio.dft import (
 )
 from intentio.dft.errors import ParameterError
 from intentio.dft.memory import Preshape
-from intentio.dft.partitions import connected_components, independent_parts
+from intentio.dft.partitions import (
+    COUPLED_MIN_COST,
+    connected_components,
+    coupled_parts,
+    independent_parts,
+)
 from intentio.dft.sources import TimedBoost
 
 pytest.importorskip("numba")
@@ -197,3 +204,86 @@ def test_threads_must_be_a_whole_number():
     arch = Architecture(threads=2)
     arch.threads = None
     assert arch.threads is None
+
+
+def one_large_network(threads: int | None) -> Architecture:
+    """One connected network with numpy code between the interpreter's calls (a field
+    convolution) and every kind of link the shared step must keep in order: planes with
+    Mexican hats, a timed boost read by all, a trace, a read of an activation, a stack of
+    lines whose lateral is one matrix product, node-to-node gains."""
+    arch = Architecture(dt=2.0, seed=11, backend="numba", threads=threads)
+    hat = [GaussKernel(6.0, sigmas=(2.0, 2.0)), GaussKernel(-2.0, sigmas=(4.0, 4.0))]
+    for i in range(5):
+        arch.add(NeuralField(f"plane{i}", sizes=(90, 90), tau=20.0 + 5 * i, input_noise_gain=0.4,
+                             lateral_kernels=hat, convolution="separable"))  # fmt: skip
+        cue = GaussInput(f"cue{i}", sizes=(90, 90), amplitude=6.0, centers=(20 + 10 * i, 45),
+                         sigmas=(4.0, 4.0))  # fmt: skip
+        arch.add(cue) >> arch[f"plane{i}"]
+    for i in range(4):
+        arch.connect(f"plane{i}", f"plane{i + 1}", StaticGain(0.5))
+    arch.connect("plane4", "plane0", FieldConvolution("plane1", flip=True), StaticGain(0.001))
+    arch.connect("plane2", "plane3", StaticGain(-0.2), read="activation")
+    go = arch.add(TimedBoost("go", strength=3.0, start=10.0, end=60.0))
+    for i in range(3):
+        line = arch.add(NeuralField(f"line{i}", sizes=(90,), tau=15.0, input_noise_gain=0.6,
+                                    lateral_kernels=[GaussKernel(5.0, sigmas=(3.0,))],
+                                    convolution="dense"))  # fmt: skip
+        arch.connect(f"plane{i}", line, Projection((0, None), (90,), "max"))
+        arch.connect(go, line, Projection((), (90,)))
+    trace = arch.add(Preshape("trace", sizes=(90, 90), tau_build=40.0, tau_decay=400.0))
+    arch.connect("plane0", trace)
+    arch.connect(trace, "plane3", StaticGain(0.5))
+    arch.add(NeuralField("node", tau=30.0, lateral_kernels=[GaussKernel(2.0, sigmas=())]))
+    arch.connect(go, "node", StaticGain(2.0))
+    arch.connect("node", "plane4", Projection((), (90, 90)))
+    arch.connect("line2", "node", Projection((None,), (), "max"), StaticGain(1.0))
+    return arch
+
+
+def test_one_large_network_shares_its_steps_between_threads_bit_for_bit():
+    on_two, on_one = one_large_network(2), one_large_network(1)
+    on_two.run(steps=60)
+    on_one.run(steps=60)
+    shared, alone = on_two._stepper, on_one._stepper
+    assert (shared.coupled, shared.parts, alone.parts) == (True, 2, 1)
+    parts = {shared.part_of[name] for name in ("plane0", "plane1", "plane2", "plane3", "plane4")}
+    assert parts == {0, 1}  # the planes are shared out
+    assert shared.part_of["plane2"] == shared.part_of["plane3"]  # reads its activation
+    assert len({shared.part_of[f"line{i}"] for i in range(3)}) == 1  # one matrix product
+    for a, b in zip(on_two, on_one):
+        np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)
+        if a.has_state:
+            np.testing.assert_array_equal(a.activation, b.activation, err_msg=a.name)
+    assert on_two.noise.position == on_one.noise.position
+    assert np.max(on_two["plane0"].activation) > 0 and np.max(on_two["trace"].activation) > 0.01
+    on_two.run(steps=5)  # the time goes on the same way
+    on_one.run(steps=5)
+    np.testing.assert_array_equal(on_two["line0"].activation, on_one["line0"].activation)
+
+
+def test_a_small_network_keeps_its_steps_on_one_thread():
+    arch = Architecture(threads=2, backend="numba")
+    arch.add(NeuralField("a", sizes=(50, 50), lateral_kernels=[GaussKernel(2.0, sigmas=(2, 2))]))
+    arch.add(NeuralField("b", sizes=(50, 50)))
+    arch.connect("a", "b", FieldConvolution("a"))
+    assert set(coupled_parts(arch, 2).values()) == {0}
+    arch.run(steps=2)
+    assert not arch._stepper.coupled and arch._stepper.parts == 1
+
+
+def test_coupled_parts_deal_out_the_largest_first_and_keep_groups_together():
+    arch = Architecture()
+    side = int(np.sqrt(COUPLED_MIN_COST / 20)) + 1
+    kernel = GaussKernel(1.0, sigmas=(2.0, 2.0))
+    for name, kernels in (("big", 2), ("mid", 1), ("small1", 0), ("small2", 0)):
+        arch.add(NeuralField(name, sizes=(side, side), lateral_kernels=[kernel] * kernels))
+    arch.add(NeuralField("node"))
+    arch.connect("big", "mid")
+    arch.connect("mid", "small1")
+    arch.connect("small1", "small2", read="activation")
+    part_of = coupled_parts(arch, 2)
+    assert part_of["big"] != part_of["mid"] and part_of["small1"] == part_of["small2"]
+    assert part_of["small1"] == part_of["mid"]  # the lighter thread takes the pair
+    together = coupled_parts(arch, 2, together=[["big", "mid"]])
+    assert together["big"] == together["mid"] != together["small1"]
+    assert set(coupled_parts(arch, 1).values()) == {0}

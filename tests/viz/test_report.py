@@ -247,13 +247,20 @@ def test_video_frames_show_fields_as_the_robot_sees_the_table(run_parts):
     assert row < GRID.rows / 4 and col < GRID.cols / 4
 
 
-def test_the_time_table_shares_the_loops_thread_and_lists_the_vision_threads_apart(run_parts):
+def test_the_time_table_shares_the_loops_thread_and_lists_the_other_threads_apart(run_parts):
     from intentio.viz.report_text import _timing_lines
 
-    timing = {"engine": 6.0, "sense": 1.0, "physics": 2.0, "vision_wait": 0.5, "rest": 0.5,
-              "render": 3.0, "encode": 7.0}  # fmt: skip
-    lines = _timing_lines(replace(make_result(run_parts), timing_s=timing))
-    rows = {line.split(" | ")[0].lstrip("| "): line for line in lines if line.startswith("| ")}
-    assert rows["engine"].endswith("| 6.00 | 60 % |")  # of the loop's 10 s, not of all 20 s
-    assert rows["render (camera / vision thread)"].endswith("| 3.00 | own thread |")
-    assert rows["encode (camera / vision thread)"].endswith("| 7.00 | own thread |")
+    timing = {"engine": 6.0, "sense": 1.0, "physics_wait": 0.5, "vision_wait": 0.5, "rest": 2.0,
+              "physics": 2.0, "render": 3.0, "encode": 7.0}  # fmt: skip
+    beside = ("physics", "render", "encode")
+    result = replace(make_result(run_parts), timing_s=timing, timing_beside=beside)
+    rows = {line.split(" | ")[0].lstrip("| "): line for line in _timing_lines(result)
+            if line.startswith("| ")}  # fmt: skip
+    assert rows["engine"].endswith("| 6.00 | 60 % |")  # of the loop's 10 s, not of all 22 s
+    assert rows["physics"].endswith("| 2.00 | own thread |")
+    assert rows["render"].endswith("| 3.00 | own thread |")
+    assert rows["encode"].endswith("| 7.00 | own thread |")
+    in_line = replace(result, timing_beside=("render", "encode"))  # the loop moved the world
+    rows = {line.split(" | ")[0].lstrip("| "): line for line in _timing_lines(in_line)
+            if line.startswith("| ")}  # fmt: skip
+    assert rows["engine"].endswith("| 6.00 | 50 % |") and rows["physics"].endswith("| 17 % |")

@@ -49,6 +49,7 @@ What the stand-ins of the single-sub-network runners did, and the wire that repl
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,6 +64,7 @@ from intentio.dft import (
     WeightMatrix,
 )
 from intentio.plans import Plan, action_concepts, object_concepts, vocabulary
+from intentio.threads import lower_priority
 
 from .concepts import PREFIX, ConceptualStructure, build_conceptual_structure
 from .grasp import Grasp, build_grasp, yaw_of
@@ -344,7 +346,10 @@ class Agent:
         self._image: EncodedImage | None = None
         self.image_time_ms: float | None = None  # when the image the fields hold was taken
         self._seen_at: float | None = None  # simulated time of the last camera image (ms)
-        self._timing = {"engine": 0.0, "sense": 0.0, "physics": 0.0}
+        self._timing = {"engine": 0.0, "sense": 0.0, "physics": 0.0, "physics_wait": 0.0}
+        self._motor_thread = ThreadPoolExecutor(
+            1, thread_name_prefix="intentio-motor", initializer=lower_priority
+        )
 
     @property
     def timing(self) -> dict[str, float]:
@@ -354,9 +359,18 @@ class Agent:
         threads (beside the loop with ``pipelined_vision``)."""
         return {**self._timing, **self.vision.timing}
 
+    @property
+    def loop_parts(self) -> tuple[str, ...]:
+        """The keys of :attr:`timing` measured on the loop's thread (their sum is its busy
+        time); the others are beside it."""
+        if self.params.pipelined_motor:
+            return ("engine", "sense", "vision_wait", "physics_wait")
+        return ("engine", "sense", "vision_wait", "physics")
+
     def close(self) -> None:
         """End the vision thread (the world is the caller's to close)."""
         self.vision.close()
+        self._motor_thread.shutdown(wait=True)
 
     def grasp_yaw(self) -> float:
         """The gripper yaw: the grasp network's yaw peak (across a long target, the fingers
@@ -411,16 +425,11 @@ class Agent:
         self.observation, self.features = obs, features
         self._timing["sense"] += time.perf_counter() - t0
 
-    def step(self) -> None:
-        """One control period of the closed loop."""
-        import time
-
+    def command(self) -> None:
+        """Read the saccade target, arm target, aperture and yaw out of the fields and give
+        them to the world (observation of the fields only)."""
         from .motor.interface import motor_command
 
-        self.sense()
-        t0 = time.perf_counter()
-        self.arch.run(duration=self.params.control_period)
-        t1 = time.perf_counter()
         camera = self.interface.saccade_command()
         command = motor_command(self.arch, self.network.motor)
         ee_target = command.ee_target
@@ -430,6 +439,35 @@ class Agent:
         self.world.command(
             ee_target=ee_target, gripper=command.gripper, camera=camera, yaw=self.grasp_yaw()
         )
+
+    def _move(self) -> float:
+        import time
+
+        t0 = time.perf_counter()
         self.world.step(self.params.control_period)
-        self._timing["engine"] += t1 - t0
-        self._timing["physics"] += time.perf_counter() - t1
+        return time.perf_counter() - t0
+
+    def step(self) -> None:
+        """One control period of the closed loop."""
+        import time
+
+        self.sense()
+        period = self.params.control_period
+        if self.params.pipelined_motor:
+            self.command()
+            moving = self._motor_thread.submit(self._move)
+            t0 = time.perf_counter()
+            try:
+                self.arch.run(duration=period)
+            finally:  # the world ends the period too, whatever the engine did
+                t1 = time.perf_counter()
+                self._timing["physics"] += moving.result()
+            self._timing["engine"] += t1 - t0
+            self._timing["physics_wait"] += time.perf_counter() - t1
+        else:
+            t0 = time.perf_counter()
+            self.arch.run(duration=period)
+            t1 = time.perf_counter()
+            self.command()
+            self._timing["physics"] += self._move()
+            self._timing["engine"] += t1 - t0

@@ -997,12 +997,20 @@ class AgentParameters:
     # time in the host's sensing and commands and gave the same Figure-1 runs (seeds 0-4)
     control_period: float = 40.0
     # ms between camera images (a multiple of control_period); between images the retinal
-    # inputs are held and the body and camera angles are still sensed every period
-    vision_period: float = 40.0
+    # inputs are held and the body and camera angles are still sensed every period. 80 ms
+    # (12.5 Hz) halves the drawing and encoding of 40 ms, which took a core's third beside
+    # the engine on two cores (Figure 1: the same narrative, seeds 1-3 in 40.7-43.2 s)
+    vision_period: float = 80.0
     # images drawn and encoded on a thread while the engine runs (a camera beside the
     # architecture, as on the robot): each reaches the fields one vision period after it was
     # taken. False: the loop waits for the image of this tick (one thread's order)
     pipelined_vision: bool = True
+    # the world moves on its own thread while the engine integrates (a robot's controller
+    # beside the architecture): the motor command of a period is read from the fields at
+    # its start, so it acts one control period (40 ms) after the fields it comes from. False:
+    # the command read at the end of a period drives the world over that same period (one
+    # thread's order, no motor delay)
+    pipelined_motor: bool = True
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a

@@ -263,8 +263,7 @@ def _perform(
         actions[name].satisfied = ok
     agent.close()  # its thread done: the timing is final
     timing = {k: round(v, 3) for k, v in agent.timing.items()}
-    loop = ("engine", "sense", "physics", "vision_wait")  # the loop's thread; the rest beside it
-    timing["rest"] = round(wall - sum(agent.timing[k] for k in loop), 3)
+    timing["rest"] = round(wall - sum(agent.timing[k] for k in agent.loop_parts), 3)
     try:
         overview = world.render_overview() if hasattr(world, "render_overview") else None
     except Exception:  # noqa: BLE001 - the overview is a picture, never a reason to fail
@@ -274,7 +273,8 @@ def _perform(
     return RunResult(
         str(plan_path), str(scene_path), seed, log, recorder.recording(), snapshots, overview,
         order, actions, truth, complete, success and not interrupted, agent.arch.time, wall,
-        timing, stall, interrupted, __version__, agent.arch.backend, frames,
+        timing, tuple(k for k in timing if k not in (*agent.loop_parts, "rest")), stall,
+        interrupted, __version__, agent.arch.backend, frames,
     )  # fmt: skip
 
 
@@ -315,6 +315,7 @@ def write_minimal_report(result: RunResult, out_dir: str | Path) -> Path:
         "wall_time_s": round(result.wall_time_s, 3),
         "real_time_factor": round(result.real_time_factor, 3),
         "timing_s": result.timing_s,
+        "timing_beside_the_loop": list(result.timing_beside),
         "seed": result.seed,
         "plan": result.plan_path,
         "scene": result.scene_path,

@@ -80,6 +80,8 @@ class RunResult:
     sim_time_ms: float
     wall_time_s: float
     timing_s: dict[str, float] = field(default_factory=dict)  # Agent.timing and the rest
+    # the parts of timing_s measured on threads beside the loop's (the rest sum to its time)
+    timing_beside: tuple[str, ...] = ()
     stall: Stall | None = None
     interrupted: bool = False  # Ctrl-C
     version: str = ""

@@ -16,6 +16,8 @@ from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Generic, TypeVar
 
+from intentio.threads import lower_priority
+
 Encoded = TypeVar("Encoded")
 
 
@@ -28,7 +30,9 @@ class VisionStream(Generic[Encoded]):
 
     def __init__(self, encode: Callable[[object], Encoded], delayed: bool) -> None:
         self.encode, self.delayed = encode, delayed
-        self._thread = ThreadPoolExecutor(1, thread_name_prefix="intentio-vision")
+        self._thread = ThreadPoolExecutor(
+            1, thread_name_prefix="intentio-vision", initializer=lower_priority
+        )
         self._pending: Future | None = None
         self.timing = {"render": 0.0, "encode": 0.0, "vision_wait": 0.0}
 

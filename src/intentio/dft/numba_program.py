@@ -63,11 +63,16 @@ class Program:
         mats = np.concatenate(self.mats) if self.mats else np.zeros(1)
         return ops, fops, idx, mats
 
-    def part_ops(self, ops: np.ndarray, fops: np.ndarray, parts: int):
-        """``(ops, fops)`` of each part, every part's ops in the order they were written."""
+    def part_ops(
+        self, ops: np.ndarray, fops: np.ndarray, parts: int, first: int = 0, last: int | None = None
+    ):
+        """``(ops, fops)`` of each part among ops ``first .. last``, every part's ops in the
+        order they were written."""
         tags = np.array(self.op_parts, dtype=np.int64)
-        return [(np.ascontiguousarray(ops[tags == j]), np.ascontiguousarray(fops[tags == j]))
-                for j in range(parts)]  # fmt: skip
+        keep = np.zeros(len(tags), dtype=bool)
+        keep[first:last] = True
+        return [(np.ascontiguousarray(ops[keep & (tags == j)]),
+                 np.ascontiguousarray(fops[keep & (tags == j)])) for j in range(parts)]  # fmt: skip
 
 
 @dataclass

@@ -5,8 +5,10 @@ fields and every gain, projection, flip, weight matrix and multiplication run in
 :func:`~intentio.dft.numba_kernels.run_program`, many steps per call. Lateral interactions of
 2-D/3-D (and FFT-sized 1-D) fields and the convolution couplings stay numpy code (BLAS and FFT
 beat hand loops there); when an architecture has any, the interpreter runs one step per call
-after them. Noise rows come from the architecture's normal stream in the same layout as the
-reference stepper, so both backends agree to rounding error.
+after them; a large such network shares each step between threads (the parts' input sums
+and updates at once, then every output: the same ops in the same order per target, so the
+same results bit for bit as on one thread). Noise rows come from the architecture's normal
+stream in the same layout as the reference stepper, so both backends agree to rounding error.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from .numba_layout import (
     stacked_form,
 )
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
-from .partitions import independent_parts
+from .partitions import coupled_parts, independent_parts
 from .processing import Processing, ProcessingPlan, processing_order
 from .sigmoids import (
     AbsSigmoid,
@@ -68,6 +70,16 @@ def numba_available() -> bool:
     return True
 
 
+def _one_product(stack: list[NeuralField]) -> bool:
+    """True when a stack's lateral interaction is one product over all its fields (a dense
+    kernel, 1-D separable ones, or numpy code), whose rounding may depend on the stack."""
+    operator = lateral_operator(stack[0])
+    if operator is None or operator.method == "scalar" or runs_in_numpy(operator):
+        return operator is not None and operator.method != "scalar"
+    form = stacked_form(operator, len(stack))
+    return operator.method == "dense" or any(left is None for left, _ in form[3])
+
+
 class NumbaStepper:
     """Executes an architecture with the compiled interpreter (see the module docstring)."""
 
@@ -94,16 +106,22 @@ class NumbaStepper:
         needs_ext = {c.target.name for c in numpy_chains}
         stacks = reference_groups(fields)
         self._stack_of = {f.name: stack for stack in stacks for f in stack}
-        # independent sub-networks run on threads of their own for whole blocks of steps;
-        # an architecture with numpy code between interpreter calls runs on one
+        # independent sub-networks run on threads of their own for whole blocks of steps
         only_interpreted = not (
             self.processing_steps
             or numpy_chains
             or any(runs_in_numpy(lateral_operator(stack[0])) for stack in stacks)
         )
-        threads = (architecture.threads or usable_cores()) if only_interpreted else 1
-        self.part_of = independent_parts(architecture, threads)
+        threads = architecture.threads or usable_cores()
+        self.part_of = independent_parts(architecture, threads if only_interpreted else 1)
+        # numpy code between the interpreter's calls (so one call per step anyway): the fields
+        # of a step shared between threads that meet once per step
+        self.coupled = not only_interpreted
+        if self.coupled:  # one matrix product for a stack's lateral: cut, it would round
+            together = [[f.name for f in stack] for stack in stacks if _one_product(stack)]
+            self.part_of = coupled_parts(architecture, threads, together)
         self.parts = 1 + max(self.part_of.values(), default=0)
+        self.coupled = self.coupled and self.parts > 1
         by_key: dict[tuple, list[NeuralField]] = defaultdict(list)
         for f in fields:
             by_key[(_group_key(f), self.part_of[f.name])].append(f)
@@ -195,6 +213,8 @@ class NumbaStepper:
             if isinstance(s, TimedBoost):
                 p.part = part_of[s.name]
                 p.op(k.TIMED, self.f[s.name][0], floats=(s.strength, s.start, s.end))
+        # shared steps: the sources' outputs first (read by every part), on one thread
+        self._phases = [len(p.ops)]
         for b in self.blocks:
             p.part = b.part
             p.op(k.COPY, b.inp, b.const, b.n)
@@ -303,6 +323,9 @@ class NumbaStepper:
                     noise_of.get(first.name, -1),
                     floats=(dt / first.tau, scale),
                 )
+        # ... and after every part's input sums and updates, the traces and outputs (which the
+        # parts read) on one thread
+        self._phases.append(len(p.ops))
         for t in self.traces:
             (u_off, size), inp_off = self.u[t.name], self.inp[t.name][0]
             p.part = part_of[t.name]
@@ -365,6 +388,14 @@ class NumbaStepper:
             self.M[off : off + size] += self._constant_value(name)
         self.ops, self.fops, self.idx, self.mats = p.arrays()
         self.part_programs = p.part_ops(self.ops, self.fops, self.parts)
+        if self.coupled:
+            first, last = self._phases
+            middle = p.part_ops(self.ops, self.fops, self.parts, first, last)
+            self.shared_step = (
+                (self.ops[:first], self.fops[:first]),
+                middle,
+                (np.ascontiguousarray(self.ops[last:]), np.ascontiguousarray(self.fops[last:])),
+            )
         for f, _, _ in lateral_ops:  # outputs of the initial state, computed as every step does
             view = self.view(self.f, f.name, f.sizes)
             f.sigmoid.apply(self.view(self.u, f.name, f.sizes), out=view)
@@ -402,9 +433,10 @@ class NumbaStepper:
         # threads: one buffer, each part drawing its columns, then a handoff per block, so the
         # blocks are longer still (the same design: 12,100 steps/s with blocks of 13, 15,300
         # with 32, 15,000-15,900 with 64)
-        samples = NOISE_BLOCK_SAMPLES if self.parts == 1 else PARTS_BLOCK_SAMPLES
+        one_stream = self.parts == 1 or self.coupled
+        samples = NOISE_BLOCK_SAMPLES if one_stream else PARTS_BLOCK_SAMPLES
         rows = max(1, min(BLOCK, samples // max(1, self.noise_size)))
-        buffers = 2 if self.parts == 1 else 1
+        buffers = 2 if one_stream else 1
         self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(buffers)]
 
     # -- translation helpers ---------------------------------------------------------------
@@ -632,7 +664,8 @@ class NumbaStepper:
         try:
             for i, block in enumerate(blocks):
                 noise = self.noise_buffers[i % len(self.noise_buffers)][:block]
-                if stream is not None and self.parts > 1:  # each part draws its own columns
+                if stream is not None and self.parts > 1 and not self.coupled:
+                    # each part draws its own columns
                     drawn_from = stream.position
                     stream.position += noise.size
                     self._interpret(noise, block, draw_from=drawn_from)
@@ -695,12 +728,47 @@ class NumbaStepper:
             run_part(0)
             arch.step_count += steps
             return
+        if self.coupled:
+            self._shared_steps(noise, steps)
+            return
         jobs = [worker_pool().submit(run_part, part) for part in range(self.parts)]
         error = wait_for_all(jobs)
         if all(job.exception() is None for job in jobs):  # every part ran the whole block
             arch.step_count += steps
         if error is not None:
             raise error
+
+    def _shared_steps(self, noise: np.ndarray, steps: int) -> None:
+        """``steps`` steps of one network shared between threads: per step the sources, then
+        every part's input sums and state updates at once (the other parts on workers), then
+        the traces and outputs. Each op runs as on one thread, in the same order per target,
+        so the results are the same bit for bit."""
+        from .numba_kernels import run_program
+
+        arch = self.architecture
+        sources, parts, outputs = self.shared_step
+        shared = (self.M, self.idx, self.mats)
+        for row in range(steps):
+            clock = (arch._time_base, arch.step_count - arch._step_base, arch.dt)
+            rows = noise[row : row + 1]
+
+            def run(program, rows=rows, clock=clock) -> None:
+                ops, fops = program
+                if len(ops):
+                    run_program(shared[0], ops, fops, shared[1], shared[2], rows, 1, *clock)
+
+            run(sources)
+            jobs = [worker_pool().submit(run, program) for program in parts[1:]]
+            error = None
+            try:
+                run(parts[0])
+            except BaseException as exc:  # noqa: BLE001 - re-raised once the parts stopped
+                error = exc
+            error = wait_for_all(jobs) or error
+            if error is not None:  # an interrupted step is not counted (nor its outputs made)
+                raise error
+            run(outputs)
+            arch.step_count += 1
 
     def _numpy_phase(self) -> None:
         for plan in self.processing:

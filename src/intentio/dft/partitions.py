@@ -4,6 +4,12 @@ Elements that no connection joins (directly, or through an element a coupling re
 exchange a value, so their steps can run at the same time on different cores, as cedar runs
 its triggers in threads. :func:`independent_parts` cuts the connected components, in the
 order of the architecture, into contiguous runs of similar cost, one per thread.
+
+One connected network can still share a step out, as cedar's threads share a trigger chain:
+within an Euler step every field reads only outputs of the step before, so the input sums and
+state updates of different fields may run at the same time once the outputs stay put until
+all are done. :func:`coupled_parts` cuts such a network into parts of similar cost; the
+stepper meets the parts once per step (see ``NumbaStepper``).
 """
 
 from __future__ import annotations
@@ -18,6 +24,10 @@ if TYPE_CHECKING:
 # threads are used only when they could make a step this many times faster (a handoff costs
 # 40-100 us per block of steps on a virtual machine)
 MIN_GAIN = 1.25
+# a step shared between threads costs a handoff per step (40-100 us): worth it only for
+# large networks (the Figure-1 agent, 154,000 field samples, costs 1.36 million; its step
+# took 3.9 instead of 6.0 ms of wall time on two threads)
+COUPLED_MIN_COST = 400_000
 
 
 def connected_components(architecture: Architecture) -> list[list[str]]:
@@ -63,5 +73,64 @@ def independent_parts(architecture: Architecture, parts: int) -> dict[str, int]:
         for name in component:
             part_of[name] = part
     if total < MIN_GAIN * max(loads):  # one sub-network carries nearly all: one thread
+        return dict.fromkeys(part_of, 0)
+    return part_of
+
+
+def _step_cost(architecture: Architecture) -> dict[str, int]:
+    """A field's share of a step: its samples per incoming connection and lateral kernel,
+    plus its state update (the interpreter's work grows with these)."""
+    cost = {}
+    for e in architecture:
+        if e.kind == "field":
+            size = int(np.prod(e.shape or (1,)))
+            kernels = len(getattr(e, "lateral_kernels", ()) or ())
+            cost[e.name] = size * (3 + 4 * kernels)
+    for c in architecture.connections:
+        if c.target.name in cost:
+            cost[c.target.name] += int(np.prod(c.target.shape or (1,)))
+    return cost
+
+
+def coupled_parts(
+    architecture: Architecture, parts: int, together: list[list[str]] = ()
+) -> dict[str, int]:
+    """The thread (0 .. ``parts`` - 1) of every element for sharing each step of one
+    connected network: fields dealt out largest first to the least loaded thread. Fields
+    stay together when one reads the other's activation (it changes within the step) and
+    within each group of ``together`` (e.g. fields whose interactions one matrix product
+    computes: cut, it would round differently); everything else is on thread 0. All on
+    thread 0 for a small network or when one group carries nearly everything."""
+    cost = _step_cost(architecture)
+    part_of = dict.fromkeys(architecture.elements, 0)
+    total = sum(cost.values())
+    if parts < 2 or total < COUPLED_MIN_COST:
+        return part_of
+    # fields joined by a read of the activation move together
+    parent = {name: name for name in cost}
+
+    def root(name: str) -> str:
+        while parent[name] != name:
+            parent[name] = parent[parent[name]]
+            name = parent[name]
+        return name
+
+    for c in architecture.connections:
+        if c.read == "activation" and c.source.name in cost and c.target.name in cost:
+            parent[root(c.source.name)] = root(c.target.name)
+    for group in together:
+        for name in group[1:]:
+            parent[root(name)] = root(group[0])
+    groups: dict[str, list[str]] = {}
+    for name in cost:
+        groups.setdefault(root(name), []).append(name)
+    weighted = sorted(groups.values(), key=lambda g: (-sum(cost[n] for n in g), g[0]))
+    loads = [0] * parts
+    for group in weighted:
+        part = loads.index(min(loads))
+        loads[part] += sum(cost[n] for n in group)
+        for name in group:
+            part_of[name] = part
+    if total < MIN_GAIN * max(loads):
         return dict.fromkeys(part_of, 0)
     return part_of

@@ -87,24 +87,23 @@ def _event_lines(result: RunResult) -> list[str]:
     return lines + [""]
 
 
-BESIDE_THE_LOOP = ("render", "encode")  # on the camera and vision threads
-
-
 def _timing_lines(result: RunResult) -> list[str]:
     if not result.timing_s:
         return []
-    loop = {k: v for k, v in result.timing_s.items() if k not in BESIDE_THE_LOOP}
+    beside_names = result.timing_beside
+    loop = {k: v for k, v in result.timing_s.items() if k not in beside_names}
     total = sum(loop.values()) or 1.0
     lines = ["## Where the time went", "", "| part | wall time (s) | share |", "|---|---:|---:|"]
     for part, seconds in sorted(loop.items(), key=lambda kv: -kv[1]):
         lines.append(f"| {part} | {seconds:.2f} | {100 * seconds / total:.0f} % |")
-    beside = [(k, result.timing_s[k]) for k in BESIDE_THE_LOOP if k in result.timing_s]
+    beside = [(k, result.timing_s[k]) for k in beside_names if k in result.timing_s]
     for part, seconds in beside:
-        lines.append(f"| {part} (camera / vision thread) | {seconds:.2f} | own thread |")
+        lines.append(f"| {part} | {seconds:.2f} | own thread |")
     if beside:
-        note = ("Shares are of the loop's thread. The camera image is drawn and encoded on "
-                "threads of their own: beside the loop with `pipelined_vision` (the default), "
-                "else the loop waits for them (`vision_wait`).")  # fmt: skip
+        note = ("Shares are of the loop's thread. The camera image is drawn and encoded, and "
+                "the world moved, on threads of their own beside the loop (`pipelined_vision` "
+                "and `pipelined_motor`, the defaults; else the loop does it or waits for it: "
+                "`vision_wait`, `physics`).")  # fmt: skip
         lines += ["", note]
     return lines + [""]
 

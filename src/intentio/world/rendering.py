@@ -19,6 +19,8 @@ from typing import TypeVar
 import mujoco
 import numpy as np
 
+from intentio.threads import lower_priority
+
 Result = TypeVar("Result")
 
 
@@ -79,7 +81,9 @@ class CameraThread:
 
     def __init__(self, model: mujoco.MjModel, camera: str, width: int, height: int) -> None:
         in_line = os.environ.get("MUJOCO_GL") not in ("egl", "osmesa")
-        self._thread = None if in_line else ThreadPoolExecutor(1, "intentio-camera")
+        self._thread = None
+        if not in_line:  # drawing waits for the loop's own work (a lower priority)
+            self._thread = ThreadPoolExecutor(1, "intentio-camera", initializer=lower_priority)
         self._ident = self.submit(threading.get_ident).result()
         try:
             self.camera = self.submit(RGBDCamera, model, camera, width, height).result()
