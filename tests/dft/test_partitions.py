@@ -206,7 +206,7 @@ def test_threads_must_be_a_whole_number():
     assert arch.threads is None
 
 
-def one_large_network(threads: int | None) -> Architecture:
+def one_large_network(threads: int | None, numpy_reads_timed: bool = False) -> Architecture:
     """One connected network with numpy code between the interpreter's calls (a field
     convolution) and every kind of link the shared step must keep in order: planes with
     Mexican hats, a timed boost read by all, a trace, a read of an activation, a stack of
@@ -237,15 +237,22 @@ def one_large_network(threads: int | None) -> Architecture:
     arch.connect(go, "node", StaticGain(2.0))
     arch.connect("node", "plane4", Projection((), (90, 90)))
     arch.connect("line2", "node", Projection((None,), (), "max"), StaticGain(1.0))
+    if numpy_reads_timed:  # numpy code that must run before the step sets the boost
+        arch.connect("plane1", "plane2", FieldConvolution("plane3"), ComponentMultiply("go"),
+                     StaticGain(1e-4))  # fmt: skip
     return arch
 
 
-def test_one_large_network_shares_its_steps_between_threads_bit_for_bit():
-    on_two, on_one = one_large_network(2), one_large_network(1)
+@pytest.mark.parametrize("numpy_reads_timed", [False, True])
+def test_one_large_network_shares_its_steps_between_threads_bit_for_bit(numpy_reads_timed):
+    on_two = one_large_network(2, numpy_reads_timed)
+    on_one = one_large_network(1, numpy_reads_timed)
     on_two.run(steps=60)
     on_one.run(steps=60)
     shared, alone = on_two._stepper, on_one._stepper
     assert (shared.coupled, shared.parts, alone.parts) == (True, 2, 1)
+    # each part runs the numpy code into its own fields, unless some reads the timed boost
+    assert (shared.numpy_of_part is None) == numpy_reads_timed
     parts = {shared.part_of[name] for name in ("plane0", "plane1", "plane2", "plane3", "plane4")}
     assert parts == {0, 1}  # the planes are shared out
     assert shared.part_of["plane2"] == shared.part_of["plane3"]  # reads its activation

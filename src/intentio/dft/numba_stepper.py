@@ -139,6 +139,7 @@ class NumbaStepper:
         # -- memory: fields group by group (stacks stay contiguous for numpy's lateral ops)
         self.u, self.f, self.inp, self.const, self.ext = {}, {}, {}, {}, {}
         self.numpy_laterals = []
+        self._lateral_parts = []  # the part of each numpy lateral's stack
         self.blocks = []
         lateral_ops = []
         for fields in self.groups:
@@ -157,6 +158,7 @@ class NumbaStepper:
                 ext_block = p.alloc(size * count)
             if big:
                 self.numpy_laterals.append((operator, f_block, ext_block, count, first.sizes))
+                self._lateral_parts.append(self.part_of[first.name])
             self.blocks.append(
                 Block(
                     fields,
@@ -426,6 +428,9 @@ class NumbaStepper:
             for step in self.processing_steps
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
+        self.numpy_of_part = None
+        if self.coupled:
+            self._split_numpy_work()
         # noise rows for a block of steps, drawn at once. One thread: two buffers of ~1 MB, the
         # steps read one while a worker draws into the other (handing a block to a worker costs
         # 40-100 us on a virtual machine, so blocks are long: on 100 x 1-D(100), blocks of 16-64
@@ -679,7 +684,9 @@ class NumbaStepper:
                         if i + 1 < len(blocks):
                             upcoming = self.noise_buffers[(i + 1) % 2][: blocks[i + 1]]
                             waiting = stream.fill_ahead(upcoming)
-                    if self.per_step:
+                    if self.coupled:
+                        self._shared_steps(noise, block)
+                    elif self.per_step:
                         for row in range(block):
                             self._numpy_phase()
                             self._interpret(noise[row : row + 1], 1)
@@ -728,9 +735,6 @@ class NumbaStepper:
             run_part(0)
             arch.step_count += steps
             return
-        if self.coupled:
-            self._shared_steps(noise, steps)
-            return
         jobs = [worker_pool().submit(run_part, part) for part in range(self.parts)]
         error = wait_for_all(jobs)
         if all(job.exception() is None for job in jobs):  # every part ran the whole block
@@ -739,10 +743,12 @@ class NumbaStepper:
             raise error
 
     def _shared_steps(self, noise: np.ndarray, steps: int) -> None:
-        """``steps`` steps of one network shared between threads: per step the sources, then
-        every part's input sums and state updates at once (the other parts on workers), then
+        """``steps`` steps of one network shared between threads. Per step: the processing
+        steps and the sources; then every part at once (the others on workers) computes the
+        numpy code into its own fields' inputs, its input sums and its state updates; then
         the traces and outputs. Each op runs as on one thread, in the same order per target,
-        so the results are the same bit for bit."""
+        so the results are the same bit for bit. (Numpy code that reads a timed source runs
+        before the sources, all on this thread.)"""
         from .numba_kernels import run_program
 
         arch = self.architecture
@@ -757,11 +763,21 @@ class NumbaStepper:
                 if len(ops):
                     run_program(shared[0], ops, fops, shared[1], shared[2], rows, 1, *clock)
 
+            def run_part(part: int) -> None:
+                if self.numpy_of_part is not None:
+                    self._numpy_work(*self.numpy_of_part[part])
+                run(parts[part])
+
+            if self.numpy_of_part is None:
+                self._numpy_phase()
+            else:
+                for plan in self.processing:
+                    plan.run()
             run(sources)
-            jobs = [worker_pool().submit(run, program) for program in parts[1:]]
+            jobs = [worker_pool().submit(run_part, part) for part in range(1, len(parts))]
             error = None
             try:
-                run(parts[0])
+                run_part(0)
             except BaseException as exc:  # noqa: BLE001 - re-raised once the parts stopped
                 error = exc
             error = wait_for_all(jobs) or error
@@ -770,15 +786,40 @@ class NumbaStepper:
             run(outputs)
             arch.step_count += 1
 
-    def _numpy_phase(self) -> None:
-        for plan in self.processing:
-            plan.run()
-        for view in self.ext_views:
+    def _split_numpy_work(self) -> None:
+        """The numpy code of a shared step, by the part of the field it writes into; None
+        when some of it reads a timed source (which the step sets first)."""
+        self.numpy_of_part = None
+        timed = {s.name for s in self.sources if isinstance(s, TimedBoost)}
+        for c in self.numpy_plans:
+            read = {c.source.name}
+            for coupling in c.couplings:
+                read |= {e if isinstance(e, str) else e.name
+                         for e in coupling.referenced_elements()}  # fmt: skip
+            if read & timed:
+                return
+        work = [([], [], []) for _ in range(self.parts)]
+        for name, (off, size) in self.ext.items():
+            work[self.part_of[name]][0].append(self.M[off : off + size])
+        for lateral, part in zip(self.lateral_views, self._lateral_parts):
+            work[part][1].append(lateral)
+        for c, closure in zip(self.numpy_plans, self.numpy_closures):
+            work[self.part_of[c.target.name]][2].append(closure)
+        self.numpy_of_part = work
+
+    @staticmethod
+    def _numpy_work(ext_views, laterals, closures) -> None:
+        for view in ext_views:
             view.fill(0.0)
-        for operator, outputs, ext in self.lateral_views:
+        for operator, outputs, ext in laterals:
             operator.apply(outputs, ext)
-        for source, chain, target in self.numpy_closures:
+        for source, chain, target in closures:
             x = source
             for apply in chain:
                 x = apply(x)
             np.add(target, x, out=target)
+
+    def _numpy_phase(self) -> None:
+        for plan in self.processing:
+            plan.run()
+        self._numpy_work(self.ext_views, self.lateral_views, self.numpy_closures)
