@@ -1,17 +1,18 @@
 """Real-time factor of the closed-loop Figure-1 run and where the wall time goes.
 
     python benchmarks/run.py [--seeds 1 ...] [--max-time 200] [--dt 10] [--control-period 40]
-                             [--vision-period 40] [--in-line] [--camera 256 192]
+                             [--vision-period 80] [--in-line] [--camera 256 192]
 
 Prints one row per seed (outcome, order, simulated s, wall s, real-time factor, CPU-time
 real-time factor) and, per simulated second, the wall time of each part. On the loop's
-thread (these and the rest sum to the wall time): engine (``arch.run``), sense (host-side
-sensor encoding every period), physics (commands + ``World.step``), wait (taking the scene
-and waiting for a frame), rest (probes, read-outs, recording). Beside it, on the camera and
-vision threads (``--in-line``: the loop waits for them): render (drawing the camera image)
-and encode (vision front end, image-only perception maps, bare-table evidence). The load
-average is printed with every row: on a shared machine the wall numbers grow with it, the
-CPU-time factor (process time, all threads) much less.
+thread (these and the rest sum to the wall time): engine (``arch.run``, with the step shared
+with a worker thread), sense (host-side sensor encoding every period), wait (taking the scene
+and waiting for a frame), physics wait (waiting for the world to finish the period), rest
+(probes, read-outs, commands, recording). Beside it, on the motor, camera and vision threads
+(``--in-line``: the loop does or waits for them): physics (``World.step``), render (drawing the
+camera image) and encode (vision front end, image-only perception maps, bare-table evidence).
+The load average is printed with every row: on a shared machine the wall numbers grow with it,
+the CPU-time factor (process time, all threads) much less.
 """
 
 from __future__ import annotations
@@ -38,19 +39,21 @@ def main() -> None:
     parser.add_argument("--vision-period", type=float, default=defaults.vision_period)
     parser.add_argument("--dt", type=float, default=defaults.dt)
     parser.add_argument("--control-period", type=float, default=defaults.control_period)
-    parser.add_argument("--in-line", action="store_true", help="no vision thread")
+    parser.add_argument("--in-line", action="store_true", help="no vision and motor threads")
     parser.add_argument("--camera", type=int, nargs=2, default=list(CAMERA_SIZE))
     args = parser.parse_args()
     params = replace(
         defaults, vision_period=args.vision_period, dt=args.dt,
         control_period=args.control_period, pipelined_vision=not args.in_line,
+        pipelined_motor=not args.in_line,
     )  # fmt: skip
     plan, scene = ROOT / "examples/fig1/plan.yaml", ROOT / "examples/fig1/scene.yaml"
     camera = f"{args.camera[0]}x{args.camera[1]}"
-    vision = "on its own thread, one period late" if params.pipelined_vision else "in line"
+    vision = "on its own thread, one image late" if params.pipelined_vision else "in line"
+    motor = "on its own thread" if params.pipelined_motor else "in line"
     print(f"Figure-1 run, dt {params.dt} ms, control period {params.control_period} ms, "
-          f"vision every {params.vision_period} ms ({vision}), camera {camera}; * = on the "
-          "camera and vision threads (in line: inside wait)")  # fmt: skip
+          f"vision every {params.vision_period} ms ({vision}), world {motor}, camera {camera}; "
+          "* = on the motor, camera and vision threads")  # fmt: skip
     print()
     print("| seed | ok | order | sim s | wall s | RTF | CPU RTF | load | "
           + " | ".join(f"{k} s/sim s" for k in HEADINGS) + " |")  # fmt: skip

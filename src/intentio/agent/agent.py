@@ -295,8 +295,10 @@ class Agent:
     """The agent in a world: builds the architecture for ``plan`` and runs the loop.
 
     :meth:`step` is one control period: sense (retinal features, vacancy, body) -> field
-    inputs -> ``arch.run`` -> the saccade target, arm target and aperture read-outs ->
-    ``World.command`` -> ``World.step``. ``timing`` accumulates wall time per part."""
+    inputs; the saccade target, arm target and aperture read out of the fields ->
+    ``World.command``; then ``World.step`` on the motor thread while ``arch.run`` integrates
+    the same period (``pipelined_motor``; in line: ``arch.run``, then the read-outs, command
+    and ``World.step``). ``timing`` accumulates wall time per part."""
 
     def __init__(
         self,
@@ -354,9 +356,10 @@ class Agent:
     @property
     def timing(self) -> dict[str, float]:
         """Wall seconds per part: ``engine``, ``sense`` (host-side sensor encoding every
-        tick), ``physics`` and ``vision_wait`` (waiting for a frame) on the loop's thread,
-        whose sum is its busy time; ``render`` and ``encode`` on the camera and vision
-        threads (beside the loop with ``pipelined_vision``)."""
+        tick), ``vision_wait`` (waiting for a frame) and ``physics_wait`` (for the world) on
+        the loop's thread (:attr:`loop_parts`, whose sum is its busy time); ``physics`` on the
+        motor thread (on the loop's without ``pipelined_motor``), ``render`` and ``encode`` on
+        the camera and vision threads."""
         return {**self._timing, **self.vision.timing}
 
     @property
