@@ -233,6 +233,8 @@ def one_large_network(threads: int | None, numpy_reads_timed: bool = False) -> A
     trace = arch.add(Preshape("trace", sizes=(90, 90), tau_build=40.0, tau_decay=400.0))
     arch.connect("plane0", trace)
     arch.connect(trace, "plane3", StaticGain(0.5))
+    arch.connect("plane4", trace, Projection((None, None), (), "max"), slot="peak detector",
+                 read="activation")  # fmt: skip
     arch.add(NeuralField("node", tau=30.0, lateral_kernels=[GaussKernel(2.0, sigmas=())]))
     arch.connect(go, "node", StaticGain(2.0))
     arch.connect("node", "plane4", Projection((), (90, 90)))
@@ -256,6 +258,7 @@ def test_one_large_network_shares_its_steps_between_threads_bit_for_bit(numpy_re
     parts = {shared.part_of[name] for name in ("plane0", "plane1", "plane2", "plane3", "plane4")}
     assert parts == {0, 1}  # the planes are shared out
     assert shared.part_of["plane2"] == shared.part_of["plane3"]  # reads its activation
+    assert shared.part_of["trace"] == shared.part_of["plane4"]  # its gate reads plane4's
     assert len({shared.part_of[f"line{i}"] for i in range(3)}) == 1  # one matrix product
     for a, b in zip(on_two, on_one):
         np.testing.assert_array_equal(np.asarray(a.output), np.asarray(b.output), err_msg=a.name)

@@ -371,7 +371,7 @@ class Agent:
         return ("engine", "sense", "vision_wait", "physics")
 
     def close(self) -> None:
-        """End the vision thread (the world is the caller's to close)."""
+        """End the vision and motor threads (the world is the caller's to close)."""
         self.vision.close()
         self._motor_thread.shutdown(wait=True)
 

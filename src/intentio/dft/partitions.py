@@ -30,10 +30,9 @@ MIN_GAIN = 1.25
 COUPLED_MIN_COST = 400_000
 
 
-def connected_components(architecture: Architecture) -> list[list[str]]:
-    """Element names grouped by connected component, each in the architecture's order, the
-    components ordered by their first element."""
-    names = list(architecture.elements)
+def _joined(names: list[str], links) -> list[list[str]]:
+    """``names`` grouped so that the names of each link (a list) share a group; the groups
+    and their members in the order of ``names``."""
     parent = {name: name for name in names}
 
     def root(name: str) -> str:
@@ -42,16 +41,25 @@ def connected_components(architecture: Architecture) -> list[list[str]]:
             name = parent[name]
         return name
 
+    for linked in links:
+        for name in linked[1:]:
+            parent[root(name)] = root(linked[0])
+    groups: dict[str, list[str]] = {}
+    for name in names:
+        groups.setdefault(root(name), []).append(name)
+    return list(groups.values())
+
+
+def connected_components(architecture: Architecture) -> list[list[str]]:
+    """Element names grouped by connected component, each in the architecture's order, the
+    components ordered by their first element."""
+    links = []
     for c in architecture.connections:
         linked = [c.source.name, c.target.name]
         for coupling in c.couplings:
             linked += [e if isinstance(e, str) else e.name for e in coupling.referenced_elements()]
-        for name in linked[1:]:
-            parent[root(name)] = root(linked[0])
-    components: dict[str, list[str]] = {}
-    for name in names:
-        components.setdefault(root(name), []).append(name)
-    return list(components.values())
+        links.append(linked)
+    return _joined(list(architecture.elements), links)
 
 
 def independent_parts(architecture: Architecture, parts: int) -> dict[str, int]:
@@ -78,11 +86,11 @@ def independent_parts(architecture: Architecture, parts: int) -> dict[str, int]:
 
 
 def _step_cost(architecture: Architecture) -> dict[str, int]:
-    """A field's share of a step: its samples per incoming connection and lateral kernel,
-    plus its state update (the interpreter's work grows with these)."""
+    """A field's (or memory trace's) share of a step: its samples per incoming connection
+    and lateral kernel, plus its state update (the interpreter's work grows with these)."""
     cost = {}
     for e in architecture:
-        if e.kind == "field":
+        if e.has_state:
             size = int(np.prod(e.shape or (1,)))
             kernels = len(getattr(e, "lateral_kernels", ()) or ())
             cost[e.name] = size * (3 + 4 * kernels)
@@ -96,8 +104,9 @@ def coupled_parts(
     architecture: Architecture, parts: int, together: list[list[str]] = ()
 ) -> dict[str, int]:
     """The thread (0 .. ``parts`` - 1) of every element for sharing each step of one
-    connected network: fields dealt out largest first to the least loaded thread. Fields
-    stay together when one reads the other's activation (it changes within the step) and
+    connected network: fields and memory traces dealt out largest first to the least loaded
+    thread. They stay together when one reads the other's activation (it changes within the
+    step: a trace's gate reading a field's activation too) and
     within each group of ``together`` (e.g. fields whose interactions one matrix product
     computes: cut, it would round differently); everything else is on thread 0. All on
     thread 0 for a small network or when one group carries nearly everything."""
@@ -107,24 +116,13 @@ def coupled_parts(
     if parts < 2 or total < COUPLED_MIN_COST:
         return part_of
     # fields joined by a read of the activation move together
-    parent = {name: name for name in cost}
-
-    def root(name: str) -> str:
-        while parent[name] != name:
-            parent[name] = parent[parent[name]]
-            name = parent[name]
-        return name
-
-    for c in architecture.connections:
-        if c.read == "activation" and c.source.name in cost and c.target.name in cost:
-            parent[root(c.source.name)] = root(c.target.name)
-    for group in together:
-        for name in group[1:]:
-            parent[root(name)] = root(group[0])
-    groups: dict[str, list[str]] = {}
-    for name in cost:
-        groups.setdefault(root(name), []).append(name)
-    weighted = sorted(groups.values(), key=lambda g: (-sum(cost[n] for n in g), g[0]))
+    reads = [
+        [c.source.name, c.target.name]
+        for c in architecture.connections
+        if c.read == "activation" and c.source.name in cost and c.target.name in cost
+    ]
+    groups = _joined(list(cost), reads + [list(g) for g in together])
+    weighted = sorted(groups, key=lambda g: (-sum(cost[n] for n in g), g[0]))
     loads = [0] * parts
     for group in weighted:
         part = loads.index(min(loads))
