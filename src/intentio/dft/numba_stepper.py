@@ -74,10 +74,11 @@ def _one_product(stack: list[NeuralField]) -> bool:
     """True when a stack's lateral interaction is one product over all its fields (a dense
     kernel, 1-D separable ones, or numpy code), whose rounding may depend on the stack."""
     operator = lateral_operator(stack[0])
-    if operator is None or operator.method == "scalar" or runs_in_numpy(operator):
-        return operator is not None and operator.method != "scalar"
-    form = stacked_form(operator, len(stack))
-    return operator.method == "dense" or any(left is None for left, _ in form[3])
+    if operator is None or operator.method == "scalar":
+        return False
+    if operator.method == "dense" or runs_in_numpy(operator):
+        return True
+    return any(left is None for left, _ in stacked_form(operator, len(stack))[3])
 
 
 class NumbaStepper:
