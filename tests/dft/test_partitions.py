@@ -25,6 +25,7 @@ from intentio.dft.errors import ParameterError
 from intentio.dft.memory import Preshape
 from intentio.dft.partitions import (
     COUPLED_MIN_COST,
+    NUMPY_COST,
     connected_components,
     coupled_parts,
     independent_parts,
@@ -257,6 +258,10 @@ def test_one_large_network_shares_its_steps_between_threads_bit_for_bit(numpy_re
     assert (shared.numpy_of_part is None) == numpy_reads_timed
     parts = {shared.part_of[name] for name in ("plane0", "plane1", "plane2", "plane3", "plane4")}
     assert parts == {0, 1}  # the planes are shared out
+    # the fields numpy code writes into are on the calling thread, which runs that code
+    assert shared.part_of["plane0"] == 0
+    if not numpy_reads_timed:
+        assert shared.numpy_of_part[1] == ([], [], [])
     assert shared.part_of["plane2"] == shared.part_of["plane3"]  # reads its activation
     assert shared.part_of["trace"] == shared.part_of["plane4"]  # its gate reads plane4's
     assert len({shared.part_of[f"line{i}"] for i in range(3)}) == 1  # one matrix product
@@ -297,3 +302,20 @@ def test_coupled_parts_deal_out_the_largest_first_and_keep_groups_together():
     together = coupled_parts(arch, 2, together=[["big", "mid"]])
     assert together["big"] == together["mid"] != together["small1"]
     assert set(coupled_parts(arch, 1).values()) == {0}
+
+
+def test_fields_fed_by_numpy_code_stay_on_the_calling_thread_with_a_head_start():
+    arch = Architecture()
+    side = int(np.sqrt(COUPLED_MIN_COST / 8)) + 1
+    for name in ("a", "b", "c", "d"):
+        arch.add(NeuralField(name, sizes=(side, side)))
+    for source, target in (("a", "b"), ("b", "c"), ("c", "d")):
+        arch.connect(source, target)
+    cost = side * side * 4  # 3 per sample and one incoming connection
+    assert sorted(coupled_parts(arch, 2).values()) == [0, 0, 1, 1]
+    # "d" fed by numpy code on thread 0; that code's cost (a head start) puts the rest on 1
+    samples = {"d": (2 * cost) // NUMPY_COST + 1}
+    part_of = coupled_parts(arch, 2, numpy_samples=samples)
+    assert part_of["d"] == 0 and {part_of[n] for n in "abc"} == {1}
+    part_of = coupled_parts(arch, 2, numpy_samples={"a": 1})  # a small head start
+    assert part_of["a"] == 0 and sorted(part_of.values()) == [0, 0, 1, 1]

@@ -38,7 +38,7 @@ from .numba_layout import (
     stacked_form,
 )
 from .numba_program import Block, Program, identity_order, previous_state, uniform_runs
-from .partitions import coupled_parts, independent_parts
+from .partitions import coupled_parts, independent_parts, numpy_work
 from .processing import Processing, ProcessingPlan, processing_order
 from .sigmoids import (
     AbsSigmoid,
@@ -120,7 +120,12 @@ class NumbaStepper:
         self.coupled = not only_interpreted
         if self.coupled:  # one matrix product for a stack's lateral: cut, it would round
             together = [[f.name for f in stack] for stack in stacks if _one_product(stack)]
-            self.part_of = coupled_parts(architecture, threads, together)
+            work = numpy_work(numpy_chains)
+            for stack in stacks:  # FFT laterals
+                if runs_in_numpy(lateral_operator(stack[0])):
+                    for f in stack:
+                        work[f.name] = work.get(f.name, 0) + int(np.prod(f.sizes))
+            self.part_of = coupled_parts(architecture, threads, together, work)
         self.parts = 1 + max(self.part_of.values(), default=0)
         self.coupled = self.coupled and self.parts > 1
         by_key: dict[tuple, list[NeuralField]] = defaultdict(list)

@@ -28,6 +28,10 @@ MIN_GAIN = 1.25
 # large networks (the Figure-1 agent, 154,000 field samples, costs 1.36 million; its step
 # took 3.9 instead of 6.0 ms of wall time on two threads)
 COUPLED_MIN_COST = 400_000
+# numpy code per sample of its work (see numpy_work) in the units of the interpreter's cost:
+# on the Figure-1 agent a step's numpy code (FFT convolutions, resizing; 27,700 samples)
+# took 0.78 ms, the interpreter's 1.40 million 1.48 ms
+NUMPY_COST = 27
 
 
 def _joined(names: list[str], links) -> list[list[str]]:
@@ -100,21 +104,39 @@ def _step_cost(architecture: Architecture) -> dict[str, int]:
     return cost
 
 
+def numpy_work(connections) -> dict[str, int]:
+    """Target name -> samples of numpy code per step (the larger of each connection's source
+    and target: an FFT convolution or a resize works over both)."""
+    work: dict[str, int] = {}
+    for c in connections:
+        samples = max(int(np.prod(c.source.shape or (1,))), int(np.prod(c.target.shape or (1,))))
+        work[c.target.name] = work.get(c.target.name, 0) + samples
+    return work
+
+
 def coupled_parts(
-    architecture: Architecture, parts: int, together: list[list[str]] = ()
+    architecture: Architecture,
+    parts: int,
+    together: list[list[str]] = (),
+    numpy_samples: dict[str, int] | None = None,
 ) -> dict[str, int]:
     """The thread (0 .. ``parts`` - 1) of every element for sharing each step of one
     connected network: fields and memory traces dealt out largest first to the least loaded
     thread. They stay together when one reads the other's activation (it changes within the
     step: a trace's gate reading a field's activation too) and
     within each group of ``together`` (e.g. fields whose interactions one matrix product
-    computes: cut, it would round differently); everything else is on thread 0. All on
-    thread 0 for a small network or when one group carries nearly everything."""
+    computes: cut, it would round differently); everything else is on thread 0. Fields that
+    numpy code writes into (``numpy_samples``: name -> samples of that code, see
+    :func:`numpy_work`) are on thread 0 too, which runs the code first (it holds Python's
+    lock: on two threads each would wait for the other's), its cost counted as thread 0's
+    head start. All on thread 0 for a small network or when one group carries nearly
+    everything."""
     cost = _step_cost(architecture)
     part_of = dict.fromkeys(architecture.elements, 0)
     total = sum(cost.values())
     if parts < 2 or total < COUPLED_MIN_COST:
         return part_of
+    numpy_samples = numpy_samples or {}
     # fields joined by a read of the activation move together
     reads = [
         [c.source.name, c.target.name]
@@ -123,9 +145,11 @@ def coupled_parts(
     ]
     groups = _joined(list(cost), reads + [list(g) for g in together])
     weighted = sorted(groups, key=lambda g: (-sum(cost[n] for n in g), g[0]))
-    loads = [0] * parts
-    for group in weighted:
-        part = loads.index(min(loads))
+    loads = [NUMPY_COST * sum(numpy_samples.values())] + [0] * (parts - 1)
+    total += loads[0]
+    pinned = [g for g in weighted if any(n in numpy_samples for n in g)]
+    for group in pinned + [g for g in weighted if g not in pinned]:
+        part = 0 if group in pinned else loads.index(min(loads))
         loads[part] += sum(cost[n] for n in group)
         for name in group:
             part_of[name] = part
