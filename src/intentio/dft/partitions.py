@@ -29,7 +29,7 @@ MIN_GAIN = 1.25
 # took 3.9 instead of 6.0 ms of wall time on two threads)
 COUPLED_MIN_COST = 400_000
 # numpy code per sample of its work (see numpy_work) in the units of the interpreter's cost:
-# on the Figure-1 agent a step's numpy code (FFT convolutions, resizing; 27,700 samples)
+# on the Figure-1 agent a step's numpy code (FFT convolutions, resizing; 27,552 samples)
 # took 0.78 ms, the interpreter's 1.40 million 1.48 ms
 NUMPY_COST = 27
 
