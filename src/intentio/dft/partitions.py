@@ -25,8 +25,8 @@ if TYPE_CHECKING:
 # 40-100 us per block of steps on a virtual machine)
 MIN_GAIN = 1.25
 # a step shared between threads costs a handoff per step (40-100 us): worth it only for
-# large networks (the Figure-1 agent, 154,000 field samples, costs 1.36 million; its step
-# took 3.9 instead of 6.0 ms of wall time on two threads)
+# large networks (the Figure-1 agent, 163,000 field samples, costs 1.40 million; its step
+# took 3.1 instead of 3.8 ms of wall time on two threads)
 COUPLED_MIN_COST = 400_000
 # numpy code per sample of its work (see numpy_work) in the units of the interpreter's cost:
 # on the Figure-1 agent a step's numpy code (FFT convolutions, resizing; 27,552 samples)
