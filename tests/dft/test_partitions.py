@@ -254,14 +254,13 @@ def test_one_large_network_shares_its_steps_between_threads_bit_for_bit(numpy_re
     on_one.run(steps=60)
     shared, alone = on_two._stepper, on_one._stepper
     assert (shared.coupled, shared.parts, alone.parts) == (True, 2, 1)
-    # each part runs the numpy code into its own fields, unless some reads the timed boost
-    assert (shared.numpy_of_part is None) == numpy_reads_timed
+    # the numpy code runs after the sources, unless some of it reads the timed boost
+    assert shared.numpy_after_sources != numpy_reads_timed
     parts = {shared.part_of[name] for name in ("plane0", "plane1", "plane2", "plane3", "plane4")}
     assert parts == {0, 1}  # the planes are shared out
     # the fields numpy code writes into are on the calling thread, which runs that code
     assert shared.part_of["plane0"] == 0
-    if not numpy_reads_timed:
-        assert shared.numpy_of_part[1] == ([], [], [])
+    assert shared.ext and all(shared.part_of[name] == 0 for name in shared.ext)
     assert shared.part_of["plane2"] == shared.part_of["plane3"]  # reads its activation
     assert shared.part_of["trace"] == shared.part_of["plane4"]  # its gate reads plane4's
     assert len({shared.part_of[f"line{i}"] for i in range(3)}) == 1  # one matrix product

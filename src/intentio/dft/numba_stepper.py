@@ -145,7 +145,6 @@ class NumbaStepper:
         # -- memory: fields group by group (stacks stay contiguous for numpy's lateral ops)
         self.u, self.f, self.inp, self.const, self.ext = {}, {}, {}, {}, {}
         self.numpy_laterals = []
-        self._lateral_parts = []  # the part of each numpy lateral's stack
         self.blocks = []
         lateral_ops = []
         for fields in self.groups:
@@ -164,7 +163,6 @@ class NumbaStepper:
                 ext_block = p.alloc(size * count)
             if big:
                 self.numpy_laterals.append((operator, f_block, ext_block, count, first.sizes))
-                self._lateral_parts.append(self.part_of[first.name])
             self.blocks.append(
                 Block(
                     fields,
@@ -434,9 +432,10 @@ class NumbaStepper:
             for step in self.processing_steps
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
-        self.numpy_of_part = None
-        if self.coupled:
-            self._split_numpy_work()
+        self.numpy_after_sources = self.coupled and self._numpy_reads_no_timed_source()
+        # the parts on the workers run only the interpreter: nothing they step is fed by numpy
+        if self.coupled and any(self.part_of[name] for name in self.ext):
+            raise RuntimeError("NumbaStepper: a field fed by numpy code is off the calling thread")
         # noise rows for a block of steps, drawn at once. One thread: two buffers of ~1 MB, the
         # steps read one while a worker draws into the other (handing a block to a worker costs
         # 40-100 us on a virtual machine, so blocks are long: on 100 x 1-D(100), blocks of 16-64
@@ -750,11 +749,11 @@ class NumbaStepper:
 
     def _shared_steps(self, noise: np.ndarray, steps: int) -> None:
         """``steps`` steps of one network shared between threads. Per step: the processing
-        steps and the sources; then every part at once (the others on workers) computes the
-        numpy code into its own fields' inputs, its input sums and its state updates; then
-        the traces and outputs. Each op runs as on one thread, in the same order per target,
-        so the results are the same bit for bit. (Numpy code that reads a timed source runs
-        before the sources, all on this thread.)"""
+        steps and the sources; then every part at once (the others on workers) computes its
+        input sums and state updates, this thread first the numpy code into the inputs of its
+        fields (the only ones it feeds); then the traces and outputs. Each op runs as on one
+        thread, in the same order per target, so the results are the same bit for bit.
+        (Numpy code that reads a timed source runs before the sources.)"""
         from .numba_kernels import run_program
 
         arch = self.architecture
@@ -769,21 +768,18 @@ class NumbaStepper:
                 if len(ops):
                     run_program(shared[0], ops, fops, shared[1], shared[2], rows, 1, *clock)
 
-            def run_part(part: int) -> None:
-                if self.numpy_of_part is not None:
-                    self._numpy_work(*self.numpy_of_part[part])
-                run(parts[part])
-
-            if self.numpy_of_part is None:
-                self._numpy_phase()
-            else:
+            if self.numpy_after_sources:
                 for plan in self.processing:
                     plan.run()
+            else:
+                self._numpy_phase()
             run(sources)
-            jobs = [worker_pool().submit(run_part, part) for part in range(1, len(parts))]
+            jobs = [worker_pool().submit(run, part) for part in parts[1:]]
             error = None
             try:
-                run_part(0)
+                if self.numpy_after_sources:
+                    self._numpy_work(self.ext_views, self.lateral_views, self.numpy_closures)
+                run(parts[0])
             except BaseException as exc:  # noqa: BLE001 - re-raised once the parts stopped
                 error = exc
             error = wait_for_all(jobs) or error
@@ -792,10 +788,9 @@ class NumbaStepper:
             run(outputs)
             arch.step_count += 1
 
-    def _split_numpy_work(self) -> None:
-        """The numpy code of a shared step, by the part of the field it writes into; None
-        when some of it reads a timed source (which the step sets first)."""
-        self.numpy_of_part = None
+    def _numpy_reads_no_timed_source(self) -> bool:
+        """Whether the step's numpy code may run after the sources (none of it reads a timed
+        source, which the step sets first)."""
         timed = {s.name for s in self.sources if isinstance(s, TimedBoost)}
         for c in self.numpy_plans:
             read = {c.source.name}
@@ -803,15 +798,8 @@ class NumbaStepper:
                 read |= {e if isinstance(e, str) else e.name
                          for e in coupling.referenced_elements()}  # fmt: skip
             if read & timed:
-                return
-        work = [([], [], []) for _ in range(self.parts)]
-        for name, (off, size) in self.ext.items():
-            work[self.part_of[name]][0].append(self.M[off : off + size])
-        for lateral, part in zip(self.lateral_views, self._lateral_parts):
-            work[part][1].append(lateral)
-        for c, closure in zip(self.numpy_plans, self.numpy_closures):
-            work[self.part_of[c.target.name]][2].append(closure)
-        self.numpy_of_part = work
+                return False
+        return True
 
     @staticmethod
     def _numpy_work(ext_views, laterals, closures) -> None:
