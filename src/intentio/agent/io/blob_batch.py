@@ -17,10 +17,12 @@ import numpy as np
 from scipy import ndimage
 
 from .blob_features import CROSS, FEATURE_NAMES, SQUARE, group_max
+from .kernels import compiled
 from .segmentation import Segmentation
 
 FOOTPRINT_CELLS_PER_PIXEL = 1.25  # top-view cell >= 1.25 pixel footprints: few empty cells
 MARGIN = 2  # empty cells around each blob's grid
+PLATEAU = 0.85  # a cell within 15 % of the blob's top is on its plateau
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,75 @@ def _group_sums(group: np.ndarray, n: int, *weights: np.ndarray) -> list[np.ndar
     return [np.bincount(group, w, minlength=n) for w in weights]
 
 
+def _flags(seg: Segmentation, keep: np.ndarray, remap: np.ndarray, n: int):
+    """(clipped, occluded) per kept blob: it touches the image border; the robot hides part
+    of it (a robot-hidden pixel on it or next to it)."""
+    height, width = seg.labels.shape
+    boxes = ndimage.find_objects(seg.labels)
+    clipped = np.array(
+        [boxes[k - 1][0].start == 0 or boxes[k - 1][1].start == 0
+         or boxes[k - 1][0].stop == height or boxes[k - 1][1].stop == width for k in keep]
+    )  # fmt: skip
+    # the robot hides part of a blob next to it (edge pixels belong to no blob: look around)
+    hidden_rows, hidden_cols = np.nonzero(seg.behind_robot)
+    near = [
+        seg.labels[
+            np.clip(hidden_rows + dr, 0, height - 1), np.clip(hidden_cols + dc, 0, width - 1)
+        ]
+        for dr, dc in ((0, 0), (1, 0), (-1, 0), (0, 1), (0, -1))
+    ]
+    hidden = remap[np.concatenate(near)]
+    occluded = np.bincount(hidden[hidden >= 0], minlength=n) > 0
+    return clipped, occluded
+
+
+def _canvas(flat, z, shape, column_owner, offset, top, n: int):
+    """The blobs' top-view canvas and its per-blob sums (the reference of
+    :func:`intentio.agent.io.blob_kernels.blob_canvas`, which documents the results)."""
+    canvas = group_max(flat, z, shape[0] * shape[1]).reshape(shape)
+    seen = canvas > 0
+    occupied = ndimage.binary_closing(seen, structure=SQUARE, border_value=0) | seen
+    filler = ndimage.grey_dilation(canvas, size=(3, 3))
+    canvas = np.where(seen, canvas, np.where(occupied, filler, 0.0))
+    cells = np.flatnonzero(occupied)
+    ci, cj = np.divmod(cells, shape[1])
+    owner = column_owner[cj]
+    cj = cj - offset[owner]
+    h = canvas.ravel()[cells]
+    sums = _group_sums(
+        owner, n, None, h, (h > PLATEAU * top[owner]).astype(float), ci, cj, ci * ci, cj * cj,
+        ci * cj
+    )  # fmt: skip
+    filled = ndimage.binary_fill_holes(occupied)
+    filled_area = np.bincount(column_owner[np.flatnonzero(filled) % shape[1]], minlength=n)
+    hole_labels, n_hole_parts = ndimage.label(filled & ~occupied, structure=CROSS)
+    hole_owner = np.zeros(n_hole_parts + 1, dtype=np.intp)
+    hole_cells = np.flatnonzero(hole_labels)
+    hole_owner[hole_labels.ravel()[hole_cells]] = column_owner[hole_cells % shape[1]]
+    n_holes = np.bincount(hole_owner[1:], minlength=n)
+    distance = ndimage.distance_transform_edt(np.pad(occupied, 1))[1:-1, 1:-1].ravel()[cells]
+    rim = distance <= 1.5
+    rim_sum, rim_count = _group_sums(owner[rim], n, h[rim], None)
+    inner = group_max(owner, distance, n)
+    return canvas, occupied, np.array(sums, float), filled_area, n_holes, inner, rim_sum, rim_count
+
+
+def _spans(occupied, column_owner, offset, mi, mj, cos_axis, sin_axis, n: int):
+    """Extent of each blob's cells along and across its axis (the reference of
+    :func:`intentio.agent.io.blob_kernels.blob_spans`)."""
+    cells = np.flatnonzero(occupied)
+    ci, cj = np.divmod(cells, occupied.shape[1])
+    owner = column_owner[cj]
+    cj = cj - offset[owner]
+    di, dj = ci - mi[owner], cj - mj[owner]
+    along = di * cos_axis[owner] + dj * sin_axis[owner]
+    across = -di * sin_axis[owner] + dj * cos_axis[owner]
+    return tuple(
+        group_max(owner, p, n, empty=-np.inf) + group_max(owner, -p, n, empty=-np.inf) + 1.0
+        for p in (along, across)
+    )
+
+
 def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     """Measure every blob of ``seg`` whose seen area is at least ``min_area`` (m^2)."""
     height, width = seg.labels.shape
@@ -70,21 +141,11 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     pixels, blob, footprint = pixels[chosen], blob[chosen], footprint[chosen]
     rows, cols = np.divmod(pixels, width)
     n_pixels, row_sum, col_sum = _group_sums(blob, n, None, rows, cols)
-    boxes = ndimage.find_objects(seg.labels)
-    clipped = np.array(
-        [boxes[k - 1][0].start == 0 or boxes[k - 1][1].start == 0
-         or boxes[k - 1][0].stop == height or boxes[k - 1][1].stop == width for k in keep]
-    )  # fmt: skip
-    # the robot hides part of a blob next to it (edge pixels belong to no blob: look around)
-    hidden_rows, hidden_cols = np.nonzero(seg.behind_robot)
-    near = [
-        seg.labels[
-            np.clip(hidden_rows + dr, 0, height - 1), np.clip(hidden_cols + dc, 0, width - 1)
-        ]
-        for dr, dc in ((0, 0), (1, 0), (-1, 0), (0, 1), (0, -1))
-    ]
-    hidden = remap[np.concatenate(near)]
-    occluded = np.bincount(hidden[hidden >= 0], minlength=n) > 0
+    kernels = compiled()
+    if kernels is None:
+        clipped, occluded = _flags(seg, keep, remap, n)
+    else:
+        clipped, occluded = kernels.blob_flags(seg.labels, seg.behind_robot, remap, n)
     # samples spaced as the top-view cells need: more pixels cost time and add nothing
     stride = max(1, int(min_cell / (FOOTPRINT_CELLS_PER_PIXEL * float(footprint.mean()))))
     if stride > 1:
@@ -111,32 +172,13 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     canvas_shape = (int(extent[:, 0].max()), int(extent[:, 1].sum()))
     column_owner = np.repeat(np.arange(n), extent[:, 1])
     flat = index[:, 0] * canvas_shape[1] + index[:, 1] + offset[blob]
-    canvas = group_max(flat, z, canvas_shape[0] * canvas_shape[1]).reshape(canvas_shape)
-    seen = canvas > 0
-    occupied = ndimage.binary_closing(seen, structure=SQUARE, border_value=0) | seen
-    filler = ndimage.grey_dilation(canvas, size=(3, 3))
-    canvas = np.where(seen, canvas, np.where(occupied, filler, 0.0))
-
-    cells = np.flatnonzero(occupied)
-    ci, cj = np.divmod(cells, canvas_shape[1])
-    owner = column_owner[cj]
-    cj = cj - offset[owner]
-    h = canvas.ravel()[cells]
-    area, h_sum, plateau, si, sj, sii, sjj, sij = _group_sums(
-        owner, n, None, h, (h > 0.85 * top[owner]).astype(float), ci, cj, ci * ci, cj * cj,
-        ci * cj
-    )  # fmt: skip
-    filled = ndimage.binary_fill_holes(occupied)
-    filled_area = np.bincount(column_owner[np.flatnonzero(filled) % canvas_shape[1]], minlength=n)
-    hole_labels, n_hole_parts = ndimage.label(filled & ~occupied, structure=CROSS)
-    hole_owner = np.zeros(n_hole_parts + 1, dtype=np.intp)
-    hole_cells = np.flatnonzero(hole_labels)
-    hole_owner[hole_labels.ravel()[hole_cells]] = column_owner[hole_cells % canvas_shape[1]]
-    n_holes = np.bincount(hole_owner[1:], minlength=n)
-    distance = ndimage.distance_transform_edt(np.pad(occupied, 1))[1:-1, 1:-1].ravel()[cells]
-    thickness = 2.0 * group_max(owner, distance, n) * cell
-    rim = distance <= 1.5
-    rim_sum, rim_count = _group_sums(owner[rim], n, h[rim], None)
+    kernels = compiled()
+    canvas_of = _canvas if kernels is None else kernels.blob_canvas
+    canvas, occupied, sums, filled_area, n_holes, inner, rim_sum, rim_count = canvas_of(
+        flat, z, canvas_shape, column_owner, offset, top, n
+    )
+    area, h_sum, plateau, si, sj, sii, sjj, sij = sums
+    thickness = 2.0 * inner * cell
 
     mi, mj = si / area, sj / area
     a = sii / area - mi * mi + 1.0 / 12.0
@@ -145,13 +187,8 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     half_gap = np.sqrt(((a - c) / 2.0) ** 2 + b * b)
     major_var, minor_var = (a + c) / 2.0 + half_gap, (a + c) / 2.0 - half_gap
     angle = 0.5 * np.arctan2(2.0 * b, a - c)
-    di, dj = ci - mi[owner], cj - mj[owner]
-    along = di * np.cos(angle)[owner] + dj * np.sin(angle)[owner]
-    across = -di * np.sin(angle)[owner] + dj * np.cos(angle)[owner]
-    spans = [
-        group_max(owner, p, n, empty=-np.inf) + group_max(owner, -p, n, empty=-np.inf) + 1.0
-        for p in (along, across)
-    ]
+    spans_of = _spans if kernels is None else kernels.blob_spans
+    spans = spans_of(occupied, column_owner, offset, mi, mj, np.cos(angle), np.sin(angle), n)
     centre_i = np.clip(np.rint(mi).astype(int), 0, extent[:, 0] - 1)
     centre_j = np.clip(np.rint(mj).astype(int), 0, extent[:, 1] - 1)
     centre_h = canvas[centre_i, centre_j + offset]

@@ -18,6 +18,8 @@ from skimage.measure import label
 from intentio.agent.parameters import VisionParameters
 from intentio.world import Intrinsics, Observation
 
+from .kernels import compiled
+
 
 @dataclass(frozen=True)
 class Segmentation:
@@ -111,6 +113,29 @@ def _behind_robot(
     return out
 
 
+def segment_pixels(
+    rgb: np.ndarray, depth: np.ndarray, z: np.ndarray, params: VisionParameters
+) -> tuple[np.ndarray, ...]:
+    """The per-pixel maps of :func:`segment` from the image, depth and height ``z`` of each
+    pixel above the table plane: (hue, saturation, height, foreground, cut = foreground
+    without edge pixels, behind_robot). The reference of the compiled loop
+    (:func:`intentio.agent.io.pixel_kernels.segment_pixels`)."""
+    # colour only where depth says "above the table" (a fraction of the image): half the cost
+    above = np.flatnonzero(z > params.foreground_height)
+    hue = np.zeros(depth.shape, dtype=np.float32)
+    saturation = np.zeros(depth.shape, dtype=np.float32)
+    h, sat, value = hue_saturation_value(rgb.reshape(-1, 3)[above])
+    hue.ravel()[above], saturation.ravel()[above] = h, sat
+    foreground = np.zeros(depth.shape, dtype=bool)
+    foreground.ravel()[above] = (sat > params.min_saturation) & (value > params.min_value)
+    height = np.where(foreground, z, np.float32(0.0)).astype(np.float32)
+    cut = foreground & ~_edges(depth, hue, foreground, params)
+    robot = np.zeros(depth.shape, dtype=bool)
+    robot.ravel()[above] = ~foreground.ravel()[above]  # above the table and grey
+    behind = _behind_robot(depth, robot, foreground, params.depth_jump)
+    return hue, saturation, height, foreground, cut, behind
+
+
 def segment(obs: Observation, params: VisionParameters | None = None) -> Segmentation:
     """Foreground, height above the table and blobs of one observation."""
     params = params or VisionParameters()
@@ -129,22 +154,20 @@ def segment(obs: Observation, params: VisionParameters | None = None) -> Segment
     origin = np.asarray(obs.camera_pose.position, dtype=np.float64)
     rays = _camera_rays(obs.intrinsics)
     z = np.float32(origin[2]) + (rays @ rotation[2].astype(np.float32)) * depth
-    # colour only where depth says "above the table" (a fraction of the image): half the cost
-    above = np.flatnonzero(z > params.foreground_height)
-    hue = np.zeros(depth.shape, dtype=np.float32)
-    saturation = np.zeros(depth.shape, dtype=np.float32)
-    h, sat, value = hue_saturation_value(obs.rgb.reshape(-1, 3)[above])
-    hue.ravel()[above], saturation.ravel()[above] = h, sat
-    foreground = np.zeros(depth.shape, dtype=bool)
-    foreground.ravel()[above] = (sat > params.min_saturation) & (value > params.min_value)
-    height = np.where(foreground, z, np.float32(0.0)).astype(np.float32)
-    cut = foreground & ~_edges(depth, hue, foreground, params)
-    robot = np.zeros(depth.shape, dtype=bool)
-    robot.ravel()[above] = ~foreground.ravel()[above]  # above the table and grey
+    kernels = compiled()
+    if kernels is None:
+        pixels = segment_pixels(obs.rgb, depth, z, params)
+    else:
+        thresholds = (params.foreground_height, params.min_saturation, params.min_value,
+                      params.depth_jump, params.hue_jump)  # fmt: skip
+        pixels = kernels.segment_pixels(
+            np.ascontiguousarray(obs.rgb), depth, z, *(np.float32(t) for t in thresholds)
+        )
+    hue, saturation, height, foreground, cut, behind = pixels
     labels, n_blobs = label(cut, connectivity=1, return_num=True)
     return Segmentation(
         foreground=foreground,
-        behind_robot=_behind_robot(depth, robot, foreground, params.depth_jump),
+        behind_robot=behind,
         labels=labels.astype(np.int32, copy=False),
         n_blobs=int(n_blobs),
         height=height,

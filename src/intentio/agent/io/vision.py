@@ -18,6 +18,7 @@ from intentio.agent.parameters import VisionParameters
 from intentio.world import SHAPES, Observation
 
 from .blob_features import FEATURE_NAMES, group_max
+from .kernels import compiled
 from .segmentation import Segmentation, segment
 from .shapes import Blob, ShapeClassifier, blobs_of_segmentation
 
@@ -55,15 +56,18 @@ class RetinalFeatures:
 
 
 @lru_cache(maxsize=8)
-def _cells(height: int, width: int, rows: int, cols: int) -> tuple[np.ndarray, np.ndarray]:
-    """Per-pixel cell index (H*W,) and pixel count per cell (rows*cols,)."""
+def _cells(height: int, width: int, rows: int, cols: int) -> tuple[np.ndarray, ...]:
+    """Per-pixel cell index (H*W,), pixel count per cell (rows*cols,), and the flat pixels
+    ordered by cell (ascending within one) with where each cell's run starts (rows*cols+1,)."""
     row = np.arange(height) * rows // height
     col = np.arange(width) * cols // width
     cell = (row[:, None] * cols + col[None, :]).ravel()
     counts = np.bincount(cell, minlength=rows * cols).astype(np.float64)
-    cell.setflags(write=False)
-    counts.setflags(write=False)
-    return cell, counts
+    order = np.argsort(cell, kind="stable")
+    starts = np.r_[0, np.cumsum(counts.astype(np.intp))]
+    for array in (cell, counts, order, starts):
+        array.setflags(write=False)
+    return cell, counts, order, starts
 
 
 def _pool_hue(seg: Segmentation, cell, counts, fg, n_hue: int) -> np.ndarray:
@@ -137,18 +141,29 @@ def encode_observation(
         )
     seg = segment(obs, params)
     blobs = blobs_of_segmentation(seg, obs.intrinsics.focal, classifier, params)
-    cell, counts = _cells(height, width, rows, cols)
-    fg = np.flatnonzero(seg.foreground)
-    saliency = np.bincount(cell[fg], minlength=counts.size) / counts
-    if height % rows == 0 and width % cols == 0:  # whole blocks: a reshape-max
-        top = seg.height.reshape(rows, height // rows, cols, width // cols).max(axis=(1, 3))
+    cell, counts, order, starts = _cells(height, width, rows, cols)
+    kernels = compiled()
+    whole_blocks = height % rows == 0 and width % cols == 0
+    if kernels is None:
+        fg = np.flatnonzero(seg.foreground)
+        saliency = np.bincount(cell[fg], minlength=counts.size) / counts
+        hue = _pool_hue(seg, cell, counts, fg, n_hue)
+        if whole_blocks:  # a reshape-max
+            top = seg.height.reshape(rows, height // rows, cols, width // cols).max(axis=(1, 3))
+        else:
+            top = group_max(cell[fg], seg.height.ravel()[fg], counts.size)
     else:
-        top = group_max(cell[fg], seg.height.ravel()[fg], counts.size)
+        saliency, hue, top = kernels.pool_pixels(
+            seg.hue, seg.saturation, seg.foreground, seg.height, order, starts, counts, n_hue,
+            np.float32(n_hue / 360.0),
+        )  # fmt: skip
+        if not whole_blocks:  # as group_max gives it (heights off the foreground are 0)
+            top = top.astype(np.float64)
     shape, blob_top, blob_centre, blob_axis, blob_elongation = _pool_blobs(seg, blobs, cell, counts)
     table_xy = _table_xy(seg, rows, cols, params)
     blob_centre = blob_centre.reshape(rows, cols, 2)
     return RetinalFeatures(
-        hue=_pool_hue(seg, cell, counts, fg, n_hue).reshape(rows, cols, n_hue),
+        hue=hue.reshape(rows, cols, n_hue),
         saliency=saliency.reshape(rows, cols),
         height=top.reshape(rows, cols),
         shape=shape.reshape(rows, cols, len(SHAPES)),

@@ -1,0 +1,157 @@
+"""The vision front end's compiled loops give the numpy reference's numbers bit for bit: on
+camera images of a table (objects of every shape, one partly hidden by the gripper), on random
+images, and on random top-view canvases with holes."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from intentio.agent.io import blob_batch, encode_observation, kernels
+from intentio.agent.io.segmentation import segment_pixels
+from intentio.agent.io.train_shapes import look
+from intentio.agent.io.vacancy import vacancy_evidence
+from intentio.agent.parameters import VisionParameters
+from intentio.agent.table_grid import TableGrid
+from intentio.world import World, parse_scene_text
+
+pytest.importorskip("numba")
+
+SIZE = (256, 192)
+OBJECTS = [
+    ("cube", "red", (-0.20, -0.12)),
+    ("block", "orange", (-0.05, -0.14)),
+    ("sphere", "yellow", (0.10, -0.14)),
+    ("cylinder", "green", (0.22, -0.12)),
+    ("donut", "cyan", (-0.20, 0.10)),
+    ("banana", "blue", (-0.03, 0.12)),
+    ("plate", "purple", (0.14, 0.10)),
+    ("donut", "magenta", (0.24, -0.2)),
+]
+
+
+def _arrays(value, name=""):
+    """(name, array) of every array, number and flag in nested dataclasses and containers."""
+    if isinstance(value, np.ndarray):
+        yield name, value
+    elif dataclasses.is_dataclass(value):
+        for field in dataclasses.fields(value):
+            yield from _arrays(getattr(value, field.name), f"{name}.{field.name}")
+    elif isinstance(value, dict):
+        for key in sorted(value):
+            yield from _arrays(value[key], f"{name}[{key}]")
+    elif isinstance(value, (tuple, list)):
+        for k, item in enumerate(value):
+            yield from _arrays(item, f"{name}[{k}]")
+    elif value is not None:
+        yield name, np.asarray(value)
+
+
+def assert_same_bits(reference, compiled) -> None:
+    expected, got = list(_arrays(reference)), list(_arrays(compiled))
+    assert [n for n, _ in expected] == [n for n, _ in got]
+    for (name, a), (_, b) in zip(expected, got):
+        assert a.dtype == b.dtype and a.shape == b.shape, name
+        assert a.tobytes() == b.tobytes(), f"{name} differs in {np.sum(a != b)} of {a.size}"
+
+
+@pytest.fixture(scope="module")
+def observations():
+    objects = ", ".join(
+        f"{{shape: {s}, color: {c}, position: [{x}, {y}], yaw: {23 * k}}}"
+        for k, (s, c, (x, y)) in enumerate(OBJECTS)
+    )
+    world = World(parse_scene_text(f"objects: [{objects}]"), width=SIZE[0], height=SIZE[1])
+    out = [look(world, (x, y, 0.0)) for _, _, (x, y) in OBJECTS]
+    out.append(look(world, (0.0, 0.0, 0.0)))  # the whole table
+    world.close()
+    return out
+
+
+def _encode_all(observations, grid, n_hue, table):
+    out = []
+    for obs in observations:
+        features = encode_observation(obs, grid=grid, n_hue=n_hue)
+        out.append((features, vacancy_evidence(features.table_xy, features.saliency, table)))
+    return out
+
+
+@pytest.mark.parametrize("grid", [(48, 64), (30, 40)])  # whole blocks; cells of 6 or 7 pixels
+def test_encoding_is_the_same_compiled_or_not(observations, grid, monkeypatch):
+    table = TableGrid.over_table((0.6, 0.5), 0.01)
+    compiled = _encode_all(observations, grid, 72, table)
+    assert sum(len(features.blobs) for features, _ in compiled) >= 3 * len(OBJECTS)
+    assert any(b.occluded for features, _ in compiled for b in features.blobs)
+    assert any(b.features[blob_batch.FEATURE_NAMES.index("euler")] == 0.0
+               for features, _ in compiled for b in features.blobs)  # fmt: skip
+    monkeypatch.setattr(kernels, "USE_COMPILED", False)
+    assert kernels.compiled() is None
+    assert_same_bits(_encode_all(observations, grid, 72, table), compiled)
+
+
+def test_segmentation_of_random_images_is_the_same_compiled_or_not():
+    params = VisionParameters()
+    thresholds = (params.foreground_height, params.min_saturation, params.min_value,
+                  params.depth_jump, params.hue_jump)  # fmt: skip
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        rgb = rng.integers(0, 256, (96, 128, 3), dtype=np.uint8)
+        rgb[rng.random((96, 128)) < 0.2] = rng.integers(0, 256, 3, dtype=np.uint8)  # grey, flat
+        depth = rng.uniform(0.3, 1.5, (96, 128)).astype(np.float32)
+        z = rng.choice(np.float32([-0.01, 0.0, 0.005, 0.03, 0.08]), (96, 128))
+        expected = segment_pixels(rgb, depth, z, params)
+        got = kernels.compiled().segment_pixels(rgb, depth, z, *map(np.float32, thresholds))
+        assert_same_bits(expected, got)
+
+
+def _random_canvas(rng, n):
+    """(flat, z, shape, column_owner, offset, top) of ``n`` blobs of random samples: rings,
+    discs with several holes, scattered cells that closing joins, side by side as in
+    ``measure``."""
+    widths = rng.integers(8, 22, n)
+    rows = int(rng.integers(10, 24))
+    offset = np.r_[0, np.cumsum(widths)[:-1]]
+    column_owner = np.repeat(np.arange(n), widths)
+    shape = (rows, int(widths.sum()))
+    flats, heights = [], []
+    for k in range(n):
+        i, j = np.mgrid[2 : rows - 2, 2 : widths[k] - 2]
+        ci, cj = (rows - 1) / 2, (widths[k] - 1) / 2
+        r = np.hypot(i - ci, j - cj)
+        keep = (r < min(ci, cj) - 2) & (rng.random(r.shape) < 0.8)
+        keep &= ~((r < rng.uniform(0, 3)) | (rng.random(r.shape) < 0.05))  # holes
+        keep.flat[rng.integers(keep.size)] = True  # never an empty blob
+        count = rng.integers(1, 3, keep.sum())
+        flat = np.repeat((i[keep] * shape[1] + j[keep] + offset[k]), count)
+        flats.append(flat)
+        heights.append(rng.uniform(0.001, 0.08, flat.size))
+    flat, z = np.concatenate(flats), np.concatenate(heights)
+    blob = column_owner[flat % shape[1]]
+    top = np.array([z[blob == k].max() for k in range(n)])
+    return flat, z, shape, column_owner, offset, top
+
+
+def test_canvas_morphology_and_sums_are_the_same_compiled_or_not():
+    rng = np.random.default_rng(7)
+    holes = 0
+    for _ in range(30):
+        n = int(rng.integers(1, 5))
+        args = (*_random_canvas(rng, n), n)
+        expected = blob_batch._canvas(*args)
+        got = kernels.compiled().blob_canvas(*args)
+        holes += int(expected[4].sum())
+        for name, a, b in zip(
+            ("canvas", "occupied", "sums", "filled", "holes", "inner", "rim", "rim count"),
+            expected,
+            got,
+        ):
+            np.testing.assert_array_equal(np.asarray(a, float), np.asarray(b, float), name)
+            assert np.asarray(a, float).tobytes() == np.asarray(b, float).tobytes(), name
+        occupied = expected[1]
+        mi, mj = rng.uniform(3, 8, n), rng.uniform(3, 8, n)
+        angle = rng.uniform(-np.pi / 2, np.pi / 2, n)
+        spans = (occupied, args[3], args[4], mi, mj, np.cos(angle), np.sin(angle), n)
+        assert_same_bits(blob_batch._spans(*spans), kernels.compiled().blob_spans(*spans))
+    assert holes >= 10  # the draws do exercise the hole count
