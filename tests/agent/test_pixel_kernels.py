@@ -1,6 +1,8 @@
-"""The vision front end's compiled loops give the numpy reference's numbers bit for bit: on
-camera images of a table (objects of every shape, one partly hidden by the gripper), on random
-images, and on random top-view canvases with holes."""
+"""The vision front end's fast paths give the reference's numbers bit for bit: the compiled
+loops against the numpy code on camera images of a table (objects of every shape, one partly
+hidden by the gripper), on random images and on random top-view canvases with holes; the
+shortcuts for ``np.unique`` of points and ``np.histogram2d`` on the table grid against those
+functions."""
 
 from __future__ import annotations
 
@@ -12,14 +14,19 @@ import pytest
 from intentio.agent.io import blob_batch, encode_observation, kernels
 from intentio.agent.io.segmentation import segment_pixels
 from intentio.agent.io.train_shapes import look
-from intentio.agent.io.vacancy import vacancy_evidence
-from intentio.agent.parameters import VisionParameters
+from intentio.agent.io.vacancy import _cells, _count, vacancy_evidence
+from intentio.agent.parameters import PerceptionParameters, VisionParameters
+from intentio.agent.perception import PerceptionInterface, build_perception
+from intentio.agent.perception.interface import _unique_points
 from intentio.agent.table_grid import TableGrid
+from intentio.dft import Architecture
 from intentio.world import World, parse_scene_text
 
-pytest.importorskip("numba")
+needs_numba = pytest.mark.skipif(kernels.compiled() is None, reason="numba is not installed")
 
 SIZE = (256, 192)
+TABLE = TableGrid.over_table((0.6, 0.5), 0.01)
+PERCEPTION = PerceptionParameters()
 OBJECTS = [
     ("cube", "red", (-0.20, -0.12)),
     ("block", "orange", (-0.05, -0.14)),
@@ -70,25 +77,36 @@ def observations():
     return out
 
 
-def _encode_all(observations, grid, n_hue, table):
+def _encode_all(observations, grid, interface):
+    """Features, bare-table evidence and (on the perception's retina) the retinal inputs of
+    each observation, and a field output (random) carried onto the table."""
+    rng = np.random.default_rng(1)
     out = []
     for obs in observations:
-        features = encode_observation(obs, grid=grid, n_hue=n_hue)
-        out.append((features, vacancy_evidence(features.table_xy, features.saliency, table)))
+        features = encode_observation(obs, grid=grid, n_hue=PERCEPTION.hue_samples)
+        vacancy = vacancy_evidence(features.table_xy, features.saliency, TABLE)
+        inputs = None
+        if grid == tuple(PERCEPTION.retina):
+            inputs = interface.retinal_inputs(features)
+            fovea = rng.random(inputs.fovea.inside.size)
+            inputs = (inputs, interface.to_table(fovea, inputs.fovea))
+        out.append((features, vacancy, inputs))
     return out
 
 
+@needs_numba
 @pytest.mark.parametrize("grid", [(48, 64), (30, 40)])  # whole blocks; cells of 6 or 7 pixels
 def test_encoding_is_the_same_compiled_or_not(observations, grid, monkeypatch):
-    table = TableGrid.over_table((0.6, 0.5), 0.01)
-    compiled = _encode_all(observations, grid, 72, table)
-    assert sum(len(features.blobs) for features, _ in compiled) >= 3 * len(OBJECTS)
-    assert any(b.occluded for features, _ in compiled for b in features.blobs)
-    assert any(b.features[blob_batch.FEATURE_NAMES.index("euler")] == 0.0
-               for features, _ in compiled for b in features.blobs)  # fmt: skip
+    arch = Architecture(dt=10.0, backend="numpy")
+    interface = PerceptionInterface(arch, build_perception(arch, TABLE, PERCEPTION))
+    compiled = _encode_all(observations, grid, interface)
+    blobs = [b for features, _, _ in compiled for b in features.blobs]
+    assert len(blobs) >= 3 * len(OBJECTS)
+    assert any(b.occluded for b in blobs) and any(b.clipped for b in blobs)
+    assert any(b.features[blob_batch.FEATURE_NAMES.index("euler")] == 0.0 for b in blobs)
     monkeypatch.setattr(kernels, "USE_COMPILED", False)
     assert kernels.compiled() is None
-    assert_same_bits(_encode_all(observations, grid, 72, table), compiled)
+    assert_same_bits(_encode_all(observations, grid, interface), compiled)
 
 
 def test_segmentation_of_random_images_is_the_same_compiled_or_not():
@@ -133,6 +151,7 @@ def _random_canvas(rng, n):
     return flat, z, shape, column_owner, offset, top
 
 
+@needs_numba
 def test_canvas_morphology_and_sums_are_the_same_compiled_or_not():
     rng = np.random.default_rng(7)
     holes = 0
@@ -155,3 +174,27 @@ def test_canvas_morphology_and_sums_are_the_same_compiled_or_not():
         spans = (occupied, args[3], args[4], mi, mj, np.cos(angle), np.sin(angle), n)
         assert_same_bits(blob_batch._spans(*spans), kernels.compiled().blob_spans(*spans))
     assert holes >= 10  # the draws do exercise the hole count
+
+
+def test_unique_points_are_numpys():
+    rng = np.random.default_rng(2)
+    for n in (1, 5, 300):
+        points = rng.choice(np.linspace(-0.3, 0.3, 7), (n, 2))  # many repeats
+        points[: n // 3] += rng.normal(0, 1e-3, (n // 3, 2))
+        unique, inverse = _unique_points(points)
+        expected, expected_inverse = np.unique(points, axis=0, return_inverse=True)
+        assert unique.tobytes() == expected.tobytes()
+        np.testing.assert_array_equal(inverse, expected_inverse.ravel())
+
+
+def test_grid_counts_are_numpys_histogram():
+    grid = TABLE
+    rng = np.random.default_rng(3)
+    row = rng.uniform(-3, grid.rows + 2, 4000)
+    col = rng.uniform(-3, grid.cols + 2, 4000)
+    row[:200] = rng.integers(-1, grid.rows + 1, 200) - 0.5  # on the edges, the last included
+    col[100:300] = rng.integers(-1, grid.cols + 1, 200) - 0.5
+    edges = (np.arange(grid.rows + 1) - 0.5, np.arange(grid.cols + 1) - 0.5)
+    expected = np.histogram2d(row, col, bins=edges)[0]
+    got = _count(_cells(row, col, grid), grid)
+    assert got.dtype == expected.dtype and got.tobytes() == expected.tobytes()

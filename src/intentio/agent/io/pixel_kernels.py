@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["pool_pixels", "segment_pixels"]
+__all__ = ["grid_cells", "largest_per_cell_closed", "pool_pixels", "segment_pixels"]
 
 F32_ZERO = np.float32(0.0)
 F32_ONE = np.float32(1.0)
@@ -126,3 +126,49 @@ def pool_pixels(
             v = (lower_total[k] + upper_total[k]) / counts[c]
             pooled[c, k] = min(max(v, 0.0), 1.0)
     return saliency, pooled, top
+
+
+@njit(cache=True, nogil=True)
+def grid_cells(xy, x_min, y_min, resolution, rows, cols):  # pragma: no cover - compiled
+    """(row, col, inside) of :meth:`PerceptionInterface.projection`: the nearest grid sample
+    of each table point (N, 2) and whether it is on the grid (a NaN point is not)."""
+    n = xy.shape[0]
+    row = np.empty(n, np.int64)
+    col = np.empty(n, np.int64)
+    inside = np.zeros(n, np.bool_)
+    for p in range(n):
+        x, y = xy[p, 0], xy[p, 1]
+        seen = np.isfinite(x) and np.isfinite(y)
+        if not seen:
+            x, y = 0.0, 0.0
+        r = np.int64(np.rint((x - x_min) / resolution - 0.5))
+        c = np.int64(np.rint((y - y_min) / resolution - 0.5))
+        row[p], col[p] = r, c
+        inside[p] = seen and 0 <= r < rows and 0 <= c < cols
+    return row, col, inside
+
+
+@njit(cache=True, nogil=True)
+def largest_per_cell_closed(values, row, col, rows, cols):  # pragma: no cover - compiled
+    """:meth:`PerceptionInterface.to_table` on the samples that land on the grid: per cell
+    the largest value there (0 where none), then a 3 x 3 grey closing with 0 outside."""
+    out = np.zeros((rows, cols))
+    for p in range(values.size):
+        out[row[p], col[p]] = max(out[row[p], col[p]], values[p])
+    dilated = np.empty((rows, cols))
+    for i in range(rows):
+        for j in range(cols):
+            best = -np.inf if 0 < i < rows - 1 and 0 < j < cols - 1 else 0.0
+            for ni in range(max(i - 1, 0), min(i + 2, rows)):
+                for nj in range(max(j - 1, 0), min(j + 2, cols)):
+                    best = max(best, out[ni, nj])
+            dilated[i, j] = best
+    closed = np.empty((rows, cols))
+    for i in range(rows):
+        for j in range(cols):
+            least = np.inf if 0 < i < rows - 1 and 0 < j < cols - 1 else 0.0
+            for ni in range(max(i - 1, 0), min(i + 2, rows)):
+                for nj in range(max(j - 1, 0), min(j + 2, cols)):
+                    least = min(least, dilated[ni, nj])
+            closed[i, j] = least
+    return closed

@@ -19,9 +19,29 @@ def vacancy_evidence(
     bare = np.asarray(saliency, float).reshape(-1) < 0.5
     seen = np.isfinite(xy).all(axis=1)
     row, col = grid.to_samples(xy[seen, 0], xy[seen, 1])
-    edges = (np.arange(grid.rows + 1) - 0.5, np.arange(grid.cols + 1) - 0.5)
-    total = np.histogram2d(row, col, bins=edges)[0]
-    table = np.histogram2d(row[bare[seen]], col[bare[seen]], bins=edges)[0]
+    cell = _cells(row, col, grid)
+    total = _count(cell, grid)
+    table = _count(cell[bare[seen]], grid)
     total = gaussian_filter(total, smoothing, mode="constant")
     table = gaussian_filter(table, smoothing, mode="constant")
     return np.where(total > 0.25, table / np.maximum(total, 1e-12), 0.0)
+
+
+def _cells(row: np.ndarray, col: np.ndarray, grid: TableGrid) -> np.ndarray:
+    """Flat grid cell of each fractional (row, col), -1 off the grid: the bins of
+    ``np.histogram2d`` with edges at the samples' half-way points, found as it finds them
+    (``searchsorted``, a point on the last edge in the last bin), without its overhead."""
+    index = []
+    for values, n in ((row, grid.rows), (col, grid.cols)):
+        edges = np.arange(n + 1) - 0.5
+        k = np.searchsorted(edges, values, side="right") - 1
+        k[values == edges[-1]] -= 1
+        index.append(k)
+    on_grid = (index[0] >= 0) & (index[0] < grid.rows) & (index[1] >= 0) & (index[1] < grid.cols)
+    return np.where(on_grid, index[0] * grid.cols + index[1], -1)
+
+
+def _count(cell: np.ndarray, grid: TableGrid) -> np.ndarray:
+    """Points per grid cell (float, as ``np.histogram2d`` gives them)."""
+    counts = np.bincount(cell[cell >= 0], minlength=grid.rows * grid.cols)
+    return counts.reshape(grid.shape).astype(float)

@@ -41,6 +41,7 @@ from intentio.world.assets import CAMERA_MAST
 from intentio.world.camera import pan_tilt_towards
 from intentio.world.palette import SHAPES
 
+from ..io.kernels import compiled
 from .network import Perception
 
 
@@ -136,6 +137,12 @@ class PerceptionInterface:
 
     def projection(self, table_xy: np.ndarray) -> TableProjection:
         """Where each sample of a retinal map with these table points lands on the grid."""
+        kernels = compiled()
+        if kernels is not None:
+            g = self.grid
+            points = np.ascontiguousarray(np.reshape(table_xy, (-1, 2)), dtype=float)
+            r, c, inside = kernels.grid_cells(points, g.x_min, g.y_min, g.resolution, *g.shape)
+            return TableProjection((r[inside], c[inside]), inside)
         seen = np.isfinite(table_xy).all(axis=-1).ravel()  # NaN: the ray missed the table
         xy = np.where(np.isfinite(table_xy), table_xy, 0.0)
         rows, cols = self.grid.to_samples(xy[..., 0], xy[..., 1])
@@ -147,8 +154,12 @@ class PerceptionInterface:
         """A retinal map on the table grid: per cell the largest value seen there.
         ``table_xy``: the samples' table points, or their :meth:`projection`."""
         where = table_xy if isinstance(table_xy, TableProjection) else self.projection(table_xy)
+        picked = np.asarray(values, float).ravel()[where.inside]
+        kernels = compiled()
+        if kernels is not None:
+            return kernels.largest_per_cell_closed(picked, *where.cells, *self.grid.shape)
         out = np.zeros(self.grid.shape)
-        np.maximum.at(out, where.cells, np.asarray(values, float).ravel()[where.inside])
+        np.maximum.at(out, where.cells, picked)
         return grey_closing(out, size=(3, 3), mode="constant")
 
     def footprints(self, object_xy: np.ndarray, covered: np.ndarray) -> ObjectFootprints | None:
@@ -158,7 +169,7 @@ class PerceptionInterface:
         on_object = np.asarray(covered, bool).ravel() & np.isfinite(centres).all(axis=1)
         if not on_object.any():
             return None
-        unique, blob = np.unique(centres[on_object], axis=0, return_inverse=True)
+        unique, blob = _unique_points(centres[on_object])
         rows, cols = self.grid.to_samples(unique[:, 0], unique[:, 1])
         r, c = np.rint(rows).astype(int), np.rint(cols).astype(int)
         inside = (r >= 0) & (r < self.grid.rows) & (c >= 0) & (c < self.grid.cols)
@@ -236,10 +247,18 @@ class PerceptionInterface:
         return math.hypot(now[1] - last[1], now[2] - last[2]) / ((now[0] - last[0]) / 1000.0)
 
     def periphery(self, image: np.ndarray) -> np.ndarray:
-        """A retinal map at the periphery's resolution (block means)."""
+        """A retinal map at the periphery's resolution: block means, each block's samples
+        summed row by row (a few whole-array additions; the order is fixed, so the sums are
+        the same whatever numpy's reductions do)."""
         k = self.params.periphery_factor
-        rows, cols = self.params.periphery
-        return np.asarray(image, float).reshape(rows, k, cols, k, *image.shape[2:]).mean((1, 3))
+        image = np.asarray(image, float)
+        total = image[0::k, 0::k].copy()
+        for i in range(k):
+            for j in range(k):
+                if i or j:
+                    total += image[i::k, j::k]
+        total /= k * k
+        return total
 
     def retinal_inputs(self, features: RetinalFeatures) -> RetinalInputs:
         """Everything :meth:`sense` writes that depends on the image alone (no field output,
@@ -339,3 +358,15 @@ def orientation_of(code: np.ndarray) -> float | None:
     doubled = 2 * np.pi * np.arange(out.size) / out.size
     mean = math.atan2((weights * np.sin(doubled)).sum(), (weights * np.cos(doubled)).sum())
     return (mean / 2) % math.pi
+
+
+def _unique_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(points, axis=0, return_inverse=True)`` for (N, 2) finite points: the
+    distinct points in lexicographic order and the index of each point's (a sort of the two
+    columns, ~10x faster than unique's sort of rows viewed as records)."""
+    order = np.lexsort((points[:, 1], points[:, 0]))
+    ordered = points[order]
+    new = np.r_[True, np.any(ordered[1:] != ordered[:-1], axis=1)]
+    inverse = np.empty(len(points), dtype=np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    return ordered[new], inverse
