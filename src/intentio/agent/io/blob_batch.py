@@ -172,7 +172,6 @@ def measure(seg: Segmentation, focal: float, min_area: float, min_cell: float):
     canvas_shape = (int(extent[:, 0].max()), int(extent[:, 1].sum()))
     column_owner = np.repeat(np.arange(n), extent[:, 1])
     flat = index[:, 0] * canvas_shape[1] + index[:, 1] + offset[blob]
-    kernels = compiled()
     canvas_of = _canvas if kernels is None else kernels.blob_canvas
     canvas, occupied, sums, filled_area, n_holes, inner, rim_sum, rim_count = canvas_of(
         flat, z, canvas_shape, column_owner, offset, top, n
