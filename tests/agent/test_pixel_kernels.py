@@ -10,6 +10,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from test_vision import ALL_COLOURS, table_world
 
 from intentio.agent.io import blob_batch, encode_observation, kernels
 from intentio.agent.io.segmentation import segment_pixels
@@ -20,23 +21,13 @@ from intentio.agent.perception import PerceptionInterface, build_perception
 from intentio.agent.perception.interface import _unique_points
 from intentio.agent.table_grid import TableGrid
 from intentio.dft import Architecture
-from intentio.world import World, parse_scene_text
 
 needs_numba = pytest.mark.skipif(kernels.compiled() is None, reason="numba is not installed")
 
-SIZE = (256, 192)
 TABLE = TableGrid.over_table((0.6, 0.5), 0.01)
 PERCEPTION = PerceptionParameters()
-OBJECTS = [
-    ("cube", "red", (-0.20, -0.12)),
-    ("block", "orange", (-0.05, -0.14)),
-    ("sphere", "yellow", (0.10, -0.14)),
-    ("cylinder", "green", (0.22, -0.12)),
-    ("donut", "cyan", (-0.20, 0.10)),
-    ("banana", "blue", (-0.03, 0.12)),
-    ("plate", "purple", (0.14, 0.10)),
-    ("donut", "magenta", (0.24, -0.2)),
-]
+# the colours of test_vision, a plate, and a donut where the gripper hides part of it
+OBJECTS = [*ALL_COLOURS[:6], ("plate", "purple", (0.14, 0.10)), ("donut", "magenta", (0.24, -0.2))]
 
 
 def _arrays(value, name=""):
@@ -66,11 +57,7 @@ def assert_same_bits(reference, compiled) -> None:
 
 @pytest.fixture(scope="module")
 def observations():
-    objects = ", ".join(
-        f"{{shape: {s}, color: {c}, position: [{x}, {y}], yaw: {23 * k}}}"
-        for k, (s, c, (x, y)) in enumerate(OBJECTS)
-    )
-    world = World(parse_scene_text(f"objects: [{objects}]"), width=SIZE[0], height=SIZE[1])
+    world = table_world(OBJECTS, yaw_step=23.0)
     out = [look(world, (x, y, 0.0)) for _, _, (x, y) in OBJECTS]
     out.append(look(world, (0.0, 0.0, 0.0)))  # the whole table
     world.close()

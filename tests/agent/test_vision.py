@@ -40,14 +40,19 @@ ALL_COLOURS = [
 ]
 
 
+def table_world(objects, yaw_step: float = 17.0) -> World:
+    """A world with these (shape, colour, (x, y)) objects, the k-th turned by k * yaw_step."""
+    listed = ", ".join(
+        f"{{shape: {s}, color: {c}, position: [{x}, {y}], yaw: {yaw_step * k}}}"
+        for k, (s, c, (x, y)) in enumerate(objects)
+    )
+    return World(parse_scene_text(f"objects: [{listed}]"), width=SIZE[0], height=SIZE[1])
+
+
 @pytest.fixture(scope="module")
 def fixations():
     """(object, ground truth, observation, features) for a fixation of every object."""
-    objects = ", ".join(
-        f"{{shape: {s}, color: {c}, position: [{x}, {y}], yaw: {17 * k}}}"
-        for k, (s, c, (x, y)) in enumerate(ALL_COLOURS)
-    )
-    world = World(parse_scene_text(f"objects: [{objects}]"), width=SIZE[0], height=SIZE[1])
+    world = table_world(ALL_COLOURS)
     out = []
     for state in world.ground_truth():
         obs = look(world, (*state.position[:2], 0.0))
