@@ -50,7 +50,9 @@ def test_images_are_taken_every_vision_period_and_the_body_every_tick(pipelined)
         seen.append(np.array(agent.arch[hue].value, copy=True))
         image_times.append(agent.image_time_ms)
         assert agent.observation.rgb.shape == (96, 128, 3)  # the last picture stays at hand
-    assert taken == [False, "image", False] * 3
+    # the first image is taken before the first period's body (the engine is built while it
+    # is drawn and encoded), then body and image at every vision tick, the body alone between
+    assert taken == ["image", False, False] + [False, "image", False] * 2
     assert np.array_equal(seen[0], seen[1])  # held between pictures
     assert seen[0].any()  # the objects are seen
     assert agent.arch.time == 120.0
@@ -61,7 +63,7 @@ def test_images_are_taken_every_vision_period_and_the_body_every_tick(pipelined)
 
 def test_a_slow_vision_thread_changes_nothing():
     """The delayed image reaches the fields at a fixed tick, however long the encoding takes:
-    an encoder slowed down by 50 ms per image (longer than a control period) gives the same
+    an encoder slowed down by 200 ms per image (longer than a vision period) gives the same
     state bit for bit."""
     import time
 
@@ -70,14 +72,14 @@ def test_a_slow_vision_thread_changes_nothing():
     encode = slow.vision.encode
 
     def slowly(observation):
-        time.sleep(0.05)
+        time.sleep(0.2)
         return encode(observation)
 
     slow.vision.encode = slowly
     for _ in range(8):
         fast.step()
         slow.step()
-    assert slow.vision.timing["vision_wait"] > 0.1  # the loop did wait for the slow frames
+    assert slow.vision.timing["vision_wait"] > 0.3  # the loop did wait for the slow frames
     for a, b in zip(_state(fast), _state(slow), strict=True):
         assert np.array_equal(a, b)
     fast.close()

@@ -454,6 +454,11 @@ class Agent:
         """One control period of the closed loop."""
         import time
 
+        if self.arch.needs_compile() and self._vision_due():
+            # the first period: the engine is built while the first image is drawn and
+            # encoded (loading the compiled vision kernels takes a second or more)
+            self.vision.start(self.world)
+            self.arch.compile()
         self.sense()
         period = self.params.control_period
         if self.params.pipelined_motor:

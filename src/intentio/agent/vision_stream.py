@@ -34,6 +34,7 @@ class VisionStream(Generic[Encoded]):
             1, thread_name_prefix="intentio-vision", initializer=lower_priority
         )
         self._pending: Future | None = None
+        self._started: Future | None = None
         self.timing = {"render": 0.0, "encode": 0.0, "vision_wait": 0.0}
 
     def _develop(self, frame: Future) -> tuple[object, Encoded, float, float]:
@@ -43,11 +44,20 @@ class VisionStream(Generic[Encoded]):
         encoded = self.encode(observation)
         return observation, encoded, t1 - t0, time.perf_counter() - t1
 
+    def start(self, world) -> None:
+        """Take the image now and start drawing and encoding it; the next :meth:`next` takes
+        this one instead (nothing may change the world in between). A caller with other work
+        first (building the engine) does it while the image is on its way."""
+        if self._started is None:
+            self._started = self._thread.submit(self._develop, world.observe_later())
+
     def next(self, world) -> tuple[object, Encoded]:
-        """(observation with its images, its encoding): of the image taken now, or with
-        ``delayed`` of the one taken at the previous call (the first call: now)."""
+        """(observation with its images, its encoding): of the image taken now (or at
+        :meth:`start`), or with ``delayed`` of the one taken at the previous call (the first
+        call: now)."""
         t0 = time.perf_counter()
-        job = self._thread.submit(self._develop, world.observe_later())
+        job, self._started = self._started, None
+        job = job or self._thread.submit(self._develop, world.observe_later())
         ready = self._pending if (self.delayed and self._pending is not None) else job
         observation, encoded, drawing, encoding = ready.result()
         self._pending = job if self.delayed else None  # after the wait: an error keeps it
@@ -59,4 +69,4 @@ class VisionStream(Generic[Encoded]):
     def close(self) -> None:
         """Finish the frame under way and end the thread."""
         self._thread.shutdown(wait=True)
-        self._pending = None
+        self._pending = self._started = None
