@@ -63,7 +63,7 @@ def test_images_are_taken_every_vision_period_and_the_body_every_tick(pipelined)
 
 def test_a_slow_vision_thread_changes_nothing():
     """The delayed image reaches the fields at a fixed tick, however long the encoding takes:
-    an encoder slowed down by 200 ms per image (longer than a vision period) gives the same
+    an encoder slowed down by 300 ms per image (longer than three vision periods) gives the same
     state bit for bit."""
     import time
 
@@ -72,13 +72,14 @@ def test_a_slow_vision_thread_changes_nothing():
     encode = slow.vision.encode
 
     def slowly(observation):
-        time.sleep(0.2)
+        time.sleep(0.3)
         return encode(observation)
 
     slow.vision.encode = slowly
-    for _ in range(8):
-        fast.step()
-        slow.step()
+    # one after the other: the work of one agent's period must not hide the other's waits
+    for agent in (fast, slow):
+        for _ in range(8):
+            agent.step()
     assert slow.vision.timing["vision_wait"] > 0.3  # the loop did wait for the slow frames
     for a, b in zip(_state(fast), _state(slow), strict=True):
         assert np.array_equal(a, b)
@@ -112,7 +113,7 @@ def test_the_command_of_a_period_comes_from_the_fields_at_its_start_when_pipelin
 
 def test_a_slow_world_changes_nothing():
     """The world moves on its own thread for one control period while the engine runs; a
-    world slowed down by 30 ms per period gives the same agent and world state bit for bit."""
+    world slowed down by 100 ms per period gives the same agent and world state bit for bit."""
     import time
 
     fast, slow = _agent(seed=3), _agent(seed=3)
@@ -120,14 +121,15 @@ def test_a_slow_world_changes_nothing():
     step = slow.world.step
 
     def slowly(duration_ms):
-        time.sleep(0.03)
+        time.sleep(0.1)
         step(duration_ms)
 
     slow.world.step = slowly
-    for _ in range(8):
-        fast.step()
-        slow.step()
-    assert slow.timing["physics_wait"] > 0.05  # the loop did wait for the slow world
+    # one after the other: the work of one agent's period must not hide the other's waits
+    for agent in (fast, slow):
+        for _ in range(8):
+            agent.step()
+    assert slow.timing["physics_wait"] > 0.2  # the loop did wait for the slow world
     for a, b in zip(_state(fast), _state(slow), strict=True):
         assert np.array_equal(a, b)
     assert np.array_equal(fast.world.data.qpos, slow.world.data.qpos)
