@@ -12,7 +12,10 @@ and waiting for a frame), physics wait (waiting for the world to finish the peri
 (``--in-line``: the loop does or waits for them): physics (``World.step``), render (drawing the
 camera image) and encode (vision front end, image-only perception maps, bare-table evidence).
 The load average is printed with every row: on a shared machine the wall numbers grow with it,
-the CPU-time factor (process time, all threads) much less.
+the CPU-time factor (process time, all threads) much less. So is the host's speed just before
+each seed, to compare runs made while the host ran at different speeds: numpy's SFC64 normal
+generator in ns per sample (one thread, best of seven; the same measure as in the noise
+tables of ``benchmarks/README.md``, which record it from 8.4 to 14.0 on this machine).
 """
 
 from __future__ import annotations
@@ -23,12 +26,27 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from intentio.agent.parameters import AgentParameters
 from intentio.agent.run import CAMERA_SIZE, run_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ("engine", "sense", "vision_wait", "physics_wait", "rest", "physics", "render", "encode")
 HEADINGS = ("engine", "sense", "wait", "physics wait", "rest", "physics*", "render*", "encode*")
+
+
+def host_ns_per_sample() -> float:
+    """ns per sample of numpy's SFC64 normal generator, best of seven: the host's speed now."""
+    generator = np.random.Generator(np.random.SFC64(0))
+    out = np.empty(10_000)
+    best = float("inf")
+    for _ in range(7):
+        start = time.perf_counter()
+        for _ in range(50):
+            generator.standard_normal(out=out)
+        best = min(best, time.perf_counter() - start)
+    return best / (50 * out.size) * 1e9
 
 
 def main() -> None:
@@ -55,10 +73,11 @@ def main() -> None:
           f"vision every {params.vision_period} ms ({vision}), world {motor}, camera {camera}; "
           "* = on the motor, camera and vision threads")  # fmt: skip
     print()
-    print("| seed | ok | order | sim s | wall s | RTF | CPU RTF | load | "
+    print("| seed | ok | order | sim s | wall s | RTF | CPU RTF | load | host ns | "
           + " | ".join(f"{k} s/sim s" for k in HEADINGS) + " |")  # fmt: skip
-    print("|" + "---:|" * (8 + len(PARTS)))
+    print("|" + "---:|" * (9 + len(PARTS)))
     for seed in args.seeds:
+        host_ns = host_ns_per_sample()
         load0 = os.getloadavg()[0]
         cpu0 = time.process_time()
         r = run_plan(plan, scene, seed=seed, max_time_s=args.max_time, params=params,
@@ -69,7 +88,7 @@ def main() -> None:
         per_second = " | ".join(f"{r.timing_s.get(k, 0.0) / sim:.3f}" for k in PARTS)
         print(f"| {seed} | {'yes' if r.success else 'no'} | {'-'.join(r.order) or '-'} | "
               f"{sim:.1f} | {r.wall_time_s:.1f} | {r.real_time_factor:.2f} | {sim / cpu:.2f} | "
-              f"{load:.1f} | {per_second} |", flush=True)  # fmt: skip
+              f"{load:.1f} | {host_ns:.1f} | {per_second} |", flush=True)  # fmt: skip
         if r.stall is not None:
             print(f"|   stall: {r.stall.message} |")
 
