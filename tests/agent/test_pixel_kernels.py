@@ -96,6 +96,7 @@ def test_encoding_is_the_same_compiled_or_not(observations, grid, monkeypatch):
     assert_same_bits(_encode_all(observations, grid, interface), compiled)
 
 
+@needs_numba
 def test_segmentation_of_random_images_is_the_same_compiled_or_not():
     params = VisionParameters()
     thresholds = (params.foreground_height, params.min_saturation, params.min_value,
