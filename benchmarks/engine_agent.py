@@ -1,6 +1,6 @@
 """Where one engine step of the whole agent goes (numba backend, Figure-1 architecture).
 
-    python benchmarks/engine_agent.py [--ticks 25] [--reps 50]
+    python benchmarks/engine_agent.py [--ticks 25] [--reps 50] [--dtype float32|float64]
 
 Builds the agent for the Figure-1 plan, runs ``--ticks`` control periods of the closed loop
 (so the fields hold a realistic state), then prints Markdown tables: neurons per sub-network,
@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from intentio.agent.agent import Agent
+from intentio.agent.parameters import AgentParameters
 from intentio.dft import numba_kernels
 from intentio.dft.numba_kernels import run_program
 from intentio.plans import load_plan
@@ -46,10 +47,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=25)
     parser.add_argument("--reps", type=int, default=50)
+    parser.add_argument("--dtype", choices=("float32", "float64"), default=AgentParameters.dtype)
     args = parser.parse_args()
     plan = load_plan(ROOT / "examples/fig1/plan.yaml")
     world = World(load_scene(ROOT / "examples/fig1/scene.yaml"), seed=1)
-    agent = Agent(world, plan, seed=1, backend="numba")
+    agent = Agent(world, plan, AgentParameters(dtype=args.dtype), seed=1, backend="numba")
     for _ in range(args.ticks):
         agent.step()
     arch, st = agent.arch, agent.arch._stepper
@@ -58,7 +60,7 @@ def main() -> None:
     for e in arch:
         if e.has_state:
             neurons[e.name.split(".")[0]] += int(np.prod(e.shape or (1,)))
-    print(f"dt {arch.dt} ms, {sum(neurons.values())} neurons\n")
+    print(f"dt {arch.dt} ms, {arch.dtype}, {sum(neurons.values())} neurons\n")
     print("| sub-network | neurons |\n|---|---:|")
     for name, n in sorted(neurons.items(), key=lambda kv: -kv[1]):
         print(f"| {name} | {n} |")

@@ -2,6 +2,7 @@
 
     python benchmarks/run.py [--seeds 1 ...] [--max-time 200] [--dt 10] [--control-period 40]
                              [--vision-period 80] [--in-line] [--camera 256 192]
+                             [--dtype float32|float64]
 
 Prints one row per seed (outcome, order, simulated s, wall s, real-time factor, CPU-time
 real-time factor) and, per simulated second, the wall time of each part. On the loop's
@@ -59,18 +60,20 @@ def main() -> None:
     parser.add_argument("--control-period", type=float, default=defaults.control_period)
     parser.add_argument("--in-line", action="store_true", help="no vision and motor threads")
     parser.add_argument("--camera", type=int, nargs=2, default=list(CAMERA_SIZE))
+    parser.add_argument("--dtype", choices=("float32", "float64"), default=defaults.dtype)
     args = parser.parse_args()
     params = replace(
         defaults, vision_period=args.vision_period, dt=args.dt,
         control_period=args.control_period, pipelined_vision=not args.in_line,
-        pipelined_motor=not args.in_line,
+        pipelined_motor=not args.in_line, dtype=args.dtype,
     )  # fmt: skip
     plan, scene = ROOT / "examples/fig1/plan.yaml", ROOT / "examples/fig1/scene.yaml"
     camera = f"{args.camera[0]}x{args.camera[1]}"
     vision = "on its own thread, one image late" if params.pipelined_vision else "in line"
     motor = "on its own thread" if params.pipelined_motor else "in line"
-    print(f"Figure-1 run, dt {params.dt} ms, control period {params.control_period} ms, "
-          f"vision every {params.vision_period} ms ({vision}), world {motor}, camera {camera}; "
+    print(f"Figure-1 run, {params.dtype}, dt {params.dt} ms, "
+          f"control period {params.control_period} ms, vision every {params.vision_period} ms "
+          f"({vision}), world {motor}, camera {camera}; "
           "* = on the motor, camera and vision threads")  # fmt: skip
     print()
     print("| seed | ok | order | sim s | wall s | RTF | CPU RTF | load | host ns | "

@@ -35,9 +35,9 @@ def once(backend):
         pytest.skip("this module compares both backends itself")
 
 
-def mixed_architecture(backend: str, seed: int = 0) -> Architecture:
+def mixed_architecture(backend: str, seed: int = 0, dtype=np.float64) -> Architecture:
     """Fields of every dimensionality and the couplings the interpreter leaves to numpy."""
-    arch = Architecture(dt=2.0, seed=seed, backend=backend)
+    arch = Architecture(dt=2.0, seed=seed, backend=backend, dtype=dtype)
     line = arch.add(
         NeuralField(
             "line",
@@ -154,6 +154,34 @@ def test_numpy_parts_fft_3d_and_convolution_couplings():
     reference, fast = run_both(mixed_architecture, 250)
     assert_same(reference, fast)
     assert fast._stepper.per_step  # this architecture needs numpy between interpreter calls
+
+
+def test_float32_runs_on_both_backends_close_to_float64():
+    """cedar's precision: every array of the numba backend in float32 (the interpreter's state,
+    matrices and noise, the numpy parts), within float32 rounding of the numpy backend and
+    near the float64 run, with the same peaks."""
+    runs = {}
+    for backend, dtype in (("numba", np.float32), ("numpy", np.float32), ("numba", np.float64)):
+        arch = mixed_architecture(backend, dtype=dtype)
+        arch.run(steps=250)
+        runs[backend, np.dtype(dtype).name] = arch
+    fast = runs["numba", "float32"]
+    assert fast._stepper.M.dtype == np.float32 and fast._stepper.mats.dtype == np.float32
+    for name in ("line", "big", "plane", "volume"):
+        assert fast[name].activation.dtype == np.float32, name
+        single = runs["numpy", "float32"][name].activation
+        double = runs["numba", "float64"][name].activation
+        np.testing.assert_allclose(fast[name].activation, single, atol=2e-3, err_msg=name)
+        np.testing.assert_allclose(fast[name].activation, double, atol=2e-3, err_msg=name)
+    line = fast["line"].activation
+    assert line.max() > 0 and abs(int(np.argmax(line)) - 12) <= 1  # the cue's peak formed
+
+
+def test_other_precisions_are_refused():
+    from intentio.dft import ParameterError
+
+    with pytest.raises(ParameterError, match="float32 or float64, got float16"):
+        Architecture(dtype=np.float16)
 
 
 @pytest.mark.parametrize("example", sorted(EXAMPLES.glob("*.json")), ids=lambda p: p.stem)

@@ -141,8 +141,6 @@ def test_preshape_builds_and_decays_like_the_closed_form():
 
 
 def test_float32_runs_close_to_float64(backend):
-    if backend == "numba":
-        pytest.skip("the numba backend is float64 only")
     results = []
     for dtype in (np.float64, np.float32):
         arch = Architecture(dt=1.0, seed=0, dtype=dtype)

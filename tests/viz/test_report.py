@@ -37,7 +37,7 @@ GRID = TableGrid.over_table(SCENE.table.size, 0.01)
 EXTENT = (GRID.x_min, -GRID.x_min, GRID.y_min, -GRID.y_min)
 KEYS = {
     "success", "order", "actions", "objects", "sim_time_ms", "wall_time_s", "real_time_factor",
-    "seed", "plan", "scene", "version", "stall", "interrupted", "timing", "backend",
+    "seed", "plan", "scene", "version", "stall", "interrupted", "timing", "backend", "precision",
 }  # fmt: skip
 PLACED = {  # where a perfect run leaves the transported objects (table frame, m)
     "blue_donut": [-0.02, -0.05, 0.022],  # on top of the green plate
@@ -99,7 +99,7 @@ def make_result(run_parts, placed=PLACED, **changes) -> RunResult:
         str(FIG1 / "plan.yaml"), str(FIG1 / "scene.yaml"), 1, events, recording, snapshots,
         overview, list(rehearsal.order), actions, objects, rehearsal.complete, success,
         rehearsal.sim_time_ms, 3.2, {"engine": 2.0, "render": 0.7, "physics": 0.3, "rest": 0.2},
-        version="0.1.0", backend="numpy", frames=[frame, frame, frame],
+        version="0.1.0", backend="numpy", frames=[frame, frame, frame], precision="float32",
     )  # fmt: skip
     return replace(result, **changes)
 
@@ -132,6 +132,7 @@ def test_a_successful_run_writes_every_file(run_parts, tmp_path, monkeypatch):
     assert report["real_time_factor"] == pytest.approx(result.sim_time_ms / 1000 / 3.2, 1e-3)
     assert report["seed"] == 1 and report["stall"] is None and report["interrupted"] is False
     assert report["plan"].endswith("plan.yaml") and report["version"] == "0.1.0"
+    assert report["backend"] == "numpy" and report["precision"] == "float32"
     assert read_events(out / "events.jsonl") == [e.as_json() for e in result.events.events]
     recording = load_recording(out / "recording.h5")
     np.testing.assert_allclose(recording["concepts.DR"], result.recording["concepts.DR"])

@@ -325,7 +325,7 @@ class Agent:
         p = replace(p, concepts=replace(p.concepts, **sizes))
         self.params, self.world, self.plan = p, world, plan
         backend = backend or ("numba" if numba_available() else "numpy")
-        self.arch = Architecture(dt=p.dt, seed=p.seed, backend=backend)
+        self.arch = Architecture(dt=p.dt, seed=p.seed, dtype=p.dtype, backend=backend)
         self.grid = TableGrid.over_table(world.scene.table.size, 0.01)
         self.network = build_agent(self.arch, p, plan, self.grid)
         self.interface = PerceptionInterface(

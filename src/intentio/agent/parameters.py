@@ -1011,6 +1011,8 @@ class AgentParameters:
     # the command read at the end of a period drives the world over that same period (one
     # thread's order, no motor delay)
     pipelined_motor: bool = True
+    # the fields' precision, as cedar's (its matrices are float32)
+    dtype: str = "float32"
     seed: int = 0
     concepts: ConceptParameters = field(default_factory=ConceptParameters)
     # ... so the IOR must beat seen 6 + guidance 3 + recall 8 (17): perception's 24 does (at 12 a

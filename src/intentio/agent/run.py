@@ -274,7 +274,7 @@ def _perform(
         str(plan_path), str(scene_path), seed, log, recorder.recording(), snapshots, overview,
         order, actions, truth, complete, success and not interrupted, agent.arch.time, wall,
         timing, tuple(k for k in timing if k not in (*agent.loop_parts, "rest")), stall,
-        interrupted, __version__, agent.arch.backend, frames,
+        interrupted, __version__, agent.arch.backend, frames, precision=str(agent.arch.dtype),
     )  # fmt: skip
 
 

@@ -87,6 +87,7 @@ class RunResult:
     version: str = ""
     backend: str = ""
     frames: list[np.ndarray] = field(default_factory=list)  # video frames (only with --video)
+    precision: str = ""  # the fields' dtype (float32, float64)
     # rows of the timeline figure (TimelineRows.from_structure(structure)); None: derived from
     # the plan with the default concept vocabulary
     timeline_rows: TimelineRows | None = None

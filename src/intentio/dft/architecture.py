@@ -92,6 +92,10 @@ class Architecture:
         if not (isinstance(dt, (int, float, np.number)) and math.isfinite(dt) and dt > 0):
             raise ParameterError(f"Architecture: dt must be a finite number > 0 ms, got {dt!r}")
         self.dtype = np.dtype(dtype)
+        if self.dtype not in (np.float32, np.float64):
+            raise ParameterError(
+                f"Architecture: dtype must be float32 or float64, got {self.dtype}"
+            )
         self.backend = DEFAULT_BACKEND if backend is None else backend
         self._dt = float(dt)
         self.seed = check_seed(seed)
@@ -243,8 +247,6 @@ class Architecture:
                 raise ParameterError(
                     "Architecture(backend='numba') needs numba: pip install 'intentio[fast]'"
                 )
-            if self.dtype != np.float64:
-                raise ParameterError("the numba backend runs float64 only; use dtype=float64")
         self._backend = value
         self._structure_changed = True
 

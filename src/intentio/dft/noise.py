@@ -181,8 +181,9 @@ class NormalStream:
         self.position = 0
 
     def fill(self, out: np.ndarray) -> np.ndarray:
-        """The next ``out.size`` samples into the C-contiguous float64 array ``out`` (large
-        blocks: half on a worker thread, as the two halves do not depend on each other)."""
+        """The next ``out.size`` samples into the C-contiguous array ``out`` (float64, or
+        float32: the same samples rounded; large blocks: half on a worker thread, as the two
+        halves do not depend on each other)."""
         flat = out.reshape(-1)
         if self._kernel is None:
             fill_numpy(self.key, self.position, out)

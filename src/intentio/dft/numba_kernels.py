@@ -1,10 +1,12 @@
 """The compiled step interpreter of the numba backend (see :mod:`intentio.dft.numba_stepper`).
 
 One function, compiled once per machine and cached, executes a *program*: rows of integer
-operands (``ops``) and float operands (``fops``) acting on one flat float64 memory ``M`` that
-holds every state, output, input sum and temporary of the architecture. Index maps
-(projections, flips) live in ``idx``, matrices and kernels in ``mats``. Noise rows are drawn
-beforehand from the architecture's normal stream, so both backends consume the same numbers.
+operands (``ops``) and float operands (``fops``) acting on one flat memory ``M`` that holds
+every state, output, input sum and temporary of the architecture. Index maps (projections,
+flips) live in ``idx``, matrices and kernels in ``mats``. ``M``, ``fops``, ``mats`` and the
+noise share the architecture's dtype (float64 or float32: one compiled version each). Noise
+rows are drawn beforehand from the architecture's normal stream, so both backends consume the
+same numbers.
 """
 
 from __future__ import annotations
@@ -251,15 +253,15 @@ def run_program(M, ops, fops, idx, mats, noise, steps, time_base, first_step, dt
                     if gate >= 0:
                         change *= g
                     d[i] = p + change
-            elif op == SIGMOID:  # d = f(M[b:b+n])
+            elif op == SIGMOID:  # d = f(M[b:b+n]); fops: beta, threshold, 1 / beta, 0.5
                 kind = ops[k, 4]
                 beta, threshold = fops[k, 0], fops[k, 1]
                 s = M[b : b + n]
                 if kind == ABS_SIGMOID:
-                    inverse_beta = fops[k, 2]
+                    inverse_beta, half = fops[k, 2], fops[k, 3]
                     for i in range(n):
                         x = s[i] - threshold
-                        d[i] = x / (abs(x) + inverse_beta) * 0.5 + 0.5
+                        d[i] = x / (abs(x) + inverse_beta) * half + half
                 elif kind == EXP_SIGMOID:
                     _logistic(s, d, threshold, beta)
                 elif kind == SEMILINEAR:

@@ -56,11 +56,13 @@ class Program:
         self.fops.append(list(floats) + [0.0] * (4 - len(floats)))
         self.op_parts.append(self.part)
 
-    def arrays(self):
+    def arrays(self, dtype=np.float64):
+        """The program as arrays; the float ones (op parameters, matrices) in ``dtype``, the
+        state's, so that the kernels run in one precision."""
         ops = np.array(self.ops, dtype=np.int64).reshape(-1, self.k.WIDTH)
-        fops = np.array(self.fops, dtype=np.float64).reshape(-1, 4)
+        fops = np.array(self.fops, dtype=np.float64).reshape(-1, 4).astype(dtype)
         idx = np.concatenate(self.idx) if self.idx else np.zeros(1, np.int64)
-        mats = np.concatenate(self.mats) if self.mats else np.zeros(1)
+        mats = (np.concatenate(self.mats) if self.mats else np.zeros(1)).astype(dtype)
         return ops, fops, idx, mats
 
     def part_ops(

@@ -85,8 +85,6 @@ class NumbaStepper:
     """Executes an architecture with the compiled interpreter (see the module docstring)."""
 
     def __init__(self, architecture: Architecture) -> None:
-        if architecture.dtype != np.float64:
-            raise ValueError("the numba backend runs float64 only")
         self.architecture = architecture
         self.p = Program()
         dt = architecture.dt
@@ -387,12 +385,13 @@ class NumbaStepper:
         """Allocate the memory, fill it, and make the elements look into it."""
         p, architecture = self.p, self.architecture
         lateral_ops = self._lateral_ops
-        self.M = np.zeros(p.size)
+        dtype = architecture.dtype
+        self.M = np.zeros(p.size, dtype)
         for offset, values in p.initial:
             self.M[offset : offset + values.size] = values
         for name, (off, size, _) in self.const.items():
             self.M[off : off + size] += self._constant_value(name)
-        self.ops, self.fops, self.idx, self.mats = p.arrays()
+        self.ops, self.fops, self.idx, self.mats = p.arrays(dtype)
         self.part_programs = p.part_ops(self.ops, self.fops, self.parts)
         if self.coupled:
             first, last = self._phases
@@ -410,7 +409,7 @@ class NumbaStepper:
         for c in self.numpy_plans:
             chain, shape = [], c.source.shape
             for coupling in c.couplings:
-                chain.append(coupling.build(shape, architecture, np.float64))
+                chain.append(coupling.build(shape, architecture, dtype))
                 shape = tuple(coupling.resolve_shape(shape, architecture))
             squeeze = to_scalar_target(shape, c.target.shape if c.slot == "input" else ())
             if squeeze is not None:
@@ -428,7 +427,7 @@ class NumbaStepper:
             for op, fo, eo, n, s in self.numpy_laterals
         ]
         self.processing = [
-            ProcessingPlan(step, architecture, np.float64, architecture.dt)
+            ProcessingPlan(step, architecture, dtype, architecture.dt)
             for step in self.processing_steps
         ]
         self.per_step = bool(self.numpy_laterals or self.numpy_closures or self.processing)
@@ -447,7 +446,9 @@ class NumbaStepper:
         samples = NOISE_BLOCK_SAMPLES if one_stream else PARTS_BLOCK_SAMPLES
         rows = max(1, min(BLOCK, samples // max(1, self.noise_size)))
         buffers = 2 if one_stream else 1
-        self.noise_buffers = [np.empty((rows, max(1, self.noise_size))) for _ in range(buffers)]
+        self.noise_buffers = [
+            np.empty((rows, max(1, self.noise_size)), dtype) for _ in range(buffers)
+        ]
 
     # -- translation helpers ---------------------------------------------------------------
     def program_constants(self, connections) -> None:
@@ -519,7 +520,9 @@ class NumbaStepper:
         else:  # pragma: no cover - every sigmoid of the engine has an op
             raise TypeError(f"no interpreter op for {type(s).__name__}")
         inverse_beta = 1.0 / s.beta if s.beta else math.inf
-        self.p.op(k.SIGMOID, f_off, u_off, size, kind, floats=(s.beta, s.threshold, inverse_beta))
+        # 0.5 as a parameter: in a float32 program a literal would make the loop float64
+        floats = (s.beta, s.threshold, inverse_beta, 0.5)
+        self.p.op(k.SIGMOID, f_off, u_off, size, kind, floats=floats)
 
     def program_chain(self, c) -> None:
         """Ops that carry one connection from its source to its target's input sum."""

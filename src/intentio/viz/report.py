@@ -108,6 +108,7 @@ def report_dict(result: RunResult) -> dict:
         "interrupted": bool(result.interrupted),
         "timing": {k: _float(v) for k, v in result.timing_s.items()},
         "backend": result.backend,
+        "precision": result.precision,
     }
 
 

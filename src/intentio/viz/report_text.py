@@ -124,7 +124,8 @@ def report_markdown(
         "",
         f"- plan: `{result.plan_path}`, scene: `{result.scene_path}`, seed {result.seed}",
         f"- simulated {result.sim_time_ms / 1000:.2f} s in {result.wall_time_s:.1f} s wall time "
-        f"(real-time factor {result.real_time_factor:.2f}), backend {result.backend or '?'}, "
+        f"(real-time factor {result.real_time_factor:.2f}), backend {result.backend or '?'}"
+        f"{f' ({result.precision})' if result.precision else ''}, "
         f"intentio {result.version or '?'}",
         f"- order: {_order(result, plan, evaluation)}",
         f"- plan complete: {'yes' if result.complete else 'no'}",
