@@ -180,8 +180,9 @@ def test_float32_runs_on_both_backends_close_to_float64():
 def test_other_precisions_are_refused():
     from intentio.dft import ParameterError
 
-    with pytest.raises(ParameterError, match="float32 or float64, got float16"):
-        Architecture(dtype=np.float16)
+    for wrong in (np.float16, "f16"):
+        with pytest.raises(ParameterError, match="float32 or float64, got"):
+            Architecture(dtype=wrong)
 
 
 @pytest.mark.parametrize("example", sorted(EXAMPLES.glob("*.json")), ids=lambda p: p.stem)

@@ -91,11 +91,13 @@ class Architecture:
     ) -> None:
         if not (isinstance(dt, (int, float, np.number)) and math.isfinite(dt) and dt > 0):
             raise ParameterError(f"Architecture: dt must be a finite number > 0 ms, got {dt!r}")
-        self.dtype = np.dtype(dtype)
+        try:
+            self.dtype = np.dtype(dtype)
+        except TypeError:
+            self.dtype = None
         if self.dtype not in (np.float32, np.float64):
-            raise ParameterError(
-                f"Architecture: dtype must be float32 or float64, got {self.dtype}"
-            )
+            shown = self.dtype.name if self.dtype is not None else repr(dtype)
+            raise ParameterError(f"Architecture: dtype must be float32 or float64, got {shown}")
         self.backend = DEFAULT_BACKEND if backend is None else backend
         self._dt = float(dt)
         self.seed = check_seed(seed)
