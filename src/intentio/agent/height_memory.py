@@ -51,14 +51,17 @@ def height_resampling(
     perception: PerceptionParameters, arm: ArmParameters, sigma: float
 ) -> np.ndarray:
     """(arm samples, perception samples): each perception height sample as a Gaussian (sigma
-    in arm samples) at the same height in metres on the arm's height axis."""
+    in arm samples) at the same height in metres on the arm's height axis, scaled so that a
+    code at output 1 arrives at 1 (interpolation: the Gaussians of neighbouring samples
+    overlap, and unscaled they gave 1.9, so the height and the gate alone wrote every row)."""
     src = (np.arange(perception.height_samples) + 0.5) * (
         perception.height_range / perception.height_samples
     )
     dst_step = arm.height_range / arm.height_samples
     dst = (np.arange(arm.height_samples) + 0.5) * dst_step
     d = (dst[:, None] - src[None, :]) / dst_step
-    return np.exp(-0.5 * (d / sigma) ** 2)
+    weights = np.exp(-0.5 * (d / sigma) ** 2)
+    return weights / weights.sum(axis=1).max()
 
 
 def recall_over_objects(max_objects: int, samples: int) -> Projection:
