@@ -108,18 +108,35 @@ def test_a_search_given_up_puts_its_action_off_and_another_one_starts():
     assert structure.active_actions() == [other] and structure.deferred_actions() == [first]
 
 
-_FIG1_RUNS: dict[int, tuple[object, list[dict]]] = {}
+_FIG1_RUNS: dict[int, tuple[object, list[dict], dict]] = {}
 
 
-def _fig1_events(seed: int, tmp_path: Path) -> tuple[object, list[dict]]:
+def _place_heights(heights: dict):
+    """A harness (reads only) that collects, per action, the place-surface heights the motor
+    decodes while Place opens the gripper."""
+    from intentio.agent.motor.interface import decode_height
+
+    def look(world, agent, now) -> None:
+        motor, arch = agent.network.motor, agent.arch
+        if float(arch[motor.behaviours["place.open"].intention].output) < 0.5:
+            return
+        surface = arch[motor.outputs["place_height"].element].output
+        for action in agent.network.concepts.active_actions():
+            heights.setdefault(action, set()).add(decode_height(motor.parameters.arm, surface))
+
+    return look
+
+
+def _fig1_events(seed: int, tmp_path: Path) -> tuple[object, list[dict], dict]:
     """One Figure-1 run per seed per test session."""
     from intentio.agent.events import read_events
     from intentio.agent.run import run_plan, write_minimal_report
 
     if seed not in _FIG1_RUNS:
-        result = run_plan(PLAN, SCENE, seed=seed, max_time_s=200.0)
+        heights: dict = {}
+        result = run_plan(PLAN, SCENE, seed=seed, max_time_s=200.0, harness=_place_heights(heights))
         out = write_minimal_report(result, tmp_path / f"seed{seed}")
-        _FIG1_RUNS[seed] = (result, read_events(out / "events.jsonl"))
+        _FIG1_RUNS[seed] = (result, read_events(out / "events.jsonl"), heights)
     return _FIG1_RUNS[seed]
 
 
@@ -129,7 +146,7 @@ FIG1_SEEDS = (0, 1)  # which branch comes first depends on the seed (benchmarks:
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", FIG1_SEEDS)
 def test_figure_1_plan_succeeds(seed, tmp_path):
-    result, events = _fig1_events(seed, tmp_path)
+    result, events, place_heights = _fig1_events(seed, tmp_path)
     assert result.success, (result.order, result.stall)
     order = result.order
     assert order.index("A2") == order.index("A1") + 1
@@ -144,6 +161,14 @@ def test_figure_1_plan_succeeds(seed, tmp_path):
     for action in plan.actions:  # each selected once at least, and nothing active at the end
         on = [e["event"] for e in events if e.get("name") == action and "selected" in e["event"]]
         assert on and on.count("action_selected") == on.count("action_deselected"), (action, on)
+    # the gripper opens just above the surface: a plate's top (1.5 cm) for "on top of", the
+    # table (no height) for a relational place, which had got the last target's (3 cm)
+    for action, spec in plan.actions.items():
+        released = place_heights[action]
+        if ":" in spec.reference:
+            assert released == {None}, (action, released)
+        else:
+            assert released and all(h is not None and abs(h - 0.015) <= 0.003 for h in released)
     if order[0] == "A3":  # A4's "right of O2" before any search of O2: O2 is searched then
         a4 = result.actions["A4"]
         during = [e["name"] for e in searched if a4.start_ms <= e["time_ms"] <= a4.end_ms]
