@@ -272,3 +272,40 @@ def test_attended_orientation_peaks_at_the_long_objects_axis(degrees):
     seen = orientation_of(out(arch, perception, "attended_orientation"))
     error = (seen - math.radians(degrees) + math.pi / 2) % math.pi - math.pi / 2
     assert abs(math.degrees(error)) < 6.0
+
+
+def _yellow_banana_after_red(mismatch_level):
+    """The cue yellow banana; a red banana fixated until the mismatch node's activation
+    reaches ``mismatch_level``, then 40 ms of a yellow banana at the fovea (the gaze passing
+    over it), then nothing: the search CoS over that time."""
+    arch, perception = network(cue=("yellow", "banana"))
+    show_object(arch, perception, "red", "banana")
+    for _ in range(300):
+        arch.run(duration=5.0)
+        if float(arch[perception.element("mismatch")].activation) > mismatch_level:
+            break
+    else:
+        pytest.fail("the conjunction red banana was not rejected")
+    show_object(arch, perception, "yellow", "banana")
+    values = _search_cos_over(arch, perception, 40.0)
+    s = perception.sensors
+    for sensor in ("fovea.saliency", "fovea.hue", "fovea.shape", "fovea.height"):
+        arch[s[sensor]].value = np.zeros_like(arch[s[sensor]].value)
+    return values + _search_cos_over(arch, perception, 300.0)
+
+
+def test_a_fixation_rejected_by_a_mismatch_cannot_match_as_the_gaze_leaves():
+    # layout 7 of the trials: a fixation between a red cube and the banana read "red banana";
+    # as the mismatch rose, the fovea passed over the banana's yellow and the search CoS
+    # latched with attention already released: no place was written, Grab reached for nothing
+    assert max(_yellow_banana_after_red(mismatch_level=-0.1)) < 0.5
+    # the same sight earlier in the fixation, before the mismatch is near, is a match
+    assert max(_yellow_banana_after_red(mismatch_level=-0.6)) > 0.5
+
+
+def _search_cos_over(arch, perception, duration):
+    values = []
+    for _ in range(int(duration / 5.0)):
+        arch.run(duration=5.0)
+        values.append(float(out(arch, perception, "search_cos")))
+    return values

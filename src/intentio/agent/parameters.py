@@ -817,6 +817,12 @@ class PerceptionParameters:
     mismatch_self_excitation: float = 4.5
     mismatch_fixation_gain: float = 6.0
     mismatch_cos_inhibition: float = 10.0  # a match vetoes the mismatch
+    # ... and a mismatch vetoes a match of the same fixation (-5 + 1 + 3 + 3 - 4 < 0; a match
+    # already held, +6.5, stays): a fixation between a red cube and the banana read as "red
+    # banana" (a mismatch); as the gaze left, the fovea passed over the banana's yellow and the
+    # search CoS latched with the attention already released, so no place was written and the
+    # Grab reached for nothing (layout 7 of the trials)
+    mismatch_match_inhibition: float = 4.0
     release_inhibition: float = 8.0  # mismatch -> FVF and saccade CoS: attention moves on
     done_inhibition: float = 8.0  # search CoS / failure -> saccade intention: no more looking
     failure_tau: float = 200.0  # the failure node crosses 0 ~360 ms after the last candidate

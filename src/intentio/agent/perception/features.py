@@ -114,3 +114,4 @@ def add_match(b: Parts) -> None:
     b.node("mismatch", tau=p.mismatch_tau, self_excitation=p.mismatch_self_excitation)
     b.link("saccade.cos", "mismatch", gain(p.mismatch_fixation_gain))
     b.link("search_cos", "mismatch", gain(-p.mismatch_cos_inhibition))
+    b.link("mismatch", "search_cos", gain(-p.mismatch_match_inhibition))
