@@ -348,7 +348,8 @@ def test_the_cos_waits_for_a_peak_not_a_crossing_by_a_hair(fast_backend):
     hold); read through the blur it waits until the peak covers a dozen samples or more."""
     seeds = range(1, 5)
     blurred = [_peak_at_the_cos(PARAMS, s, fast_backend) for s in seeds]
-    on_the_max = RelationParameters(cos_sigma=0.0, cos_gain=7.0)
+    # driven slowly through threshold, as before the urgency also boosted the template
+    on_the_max = RelationParameters(cos_sigma=0.0, cos_gain=7.0, urgency_template_boost=0.0)
     hair = [_peak_at_the_cos(on_the_max, s, fast_backend) for s in seeds]
     assert min(blurred) >= 12, blurred
     assert min(hair) < 8, hair
@@ -433,3 +434,30 @@ def test_parameters_refuse_a_transform_that_fires_without_the_boost():
         RelationParameters(transform_amplitude=5.5)
     with pytest.raises(ValueError, match="object widths"):
         RelationParameters(preferred_distance=0.3)
+    with pytest.raises(ValueError, match="window_floor"):
+        RelationParameters(window_floor=1.0)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_with_the_window_blocked_the_urgency_places_near_the_ideal_place(seed, fast_backend):
+    # a plate on the ideal place left of the reference (layout 34 of the trials): no place in
+    # the window; the urgency forms one where the relation's preference is highest among the
+    # free places, not wherever noise puts it (33 and 48 cm from the ideal place before)
+    arch, relations = scripted(fast_backend, seed=seed)
+    ideal = (REFERENCE[0], REFERENCE[1] + PARAMS.preferred_distance)
+    arch["test.reference"].value = disc(REFERENCE, PARAMS.reference_radius)
+    arch["test.occupied"].value = disc(REFERENCE, 0.07) + disc(ideal, 0.075)
+    select(arch, "left_of")
+    arch["test.searching"].value = 1.0
+    location = arch[relations.outputs["location"].element]
+    arch.run(duration=1000.0)
+    assert location.output.max() < 0.5  # the window holds no place
+    arch["test.urgency"].value = 1.0
+    cos = arch[relations.outputs["cos"].element]
+    while arch.time < 6000.0 and cos.output <= 0.5:
+        arch.run(duration=50.0)
+    assert cos.output > 0.5
+    place = peaks(location.output)
+    assert len(place) == 1
+    assert np.subtract(place[0], REFERENCE)[1] > 0.05  # on the left, beside the plate
+    assert np.hypot(*np.subtract(place[0], ideal)) <= 0.16

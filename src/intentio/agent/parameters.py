@@ -312,6 +312,14 @@ class RelationParameters:
     window_softness: float = 0.008
     window_angle: float = 0.45
     window_angle_softness: float = 0.04
+    # outside the window the preference stays at this fraction: the template field's output
+    # there is at most ~0.05 of the window's (-5 + 8 x 0.25 = -3), so without the urgency
+    # nothing forms there; with it (below) the place that forms is the free one nearest the
+    # ideal place. Without a floor (the template field's resting output, ~0.007) the urgency
+    # formed the place wherever noise put it, 48 cm from the ideal place in layout 13 of
+    # the trials (the plate 14 cm from the table's edge), 33 cm in layout 34 (the window
+    # blocked by a plate)
+    window_floor: float = 0.25
     # next_to's ring stays narrow (the cones' old 0.45): a ring as broad as the window
     # holds so many places at once that two peaks formed on opposite sides (a cylinder's
     # transport went to their centroid, on the plate)
@@ -384,6 +392,12 @@ class RelationParameters:
     urgency_gain: float = 8.0
     urgency_beta: float = 1.0
     urgency_boost: float = 1.5
+    # ... and lifts the template field, so the preference's floor outside the window
+    # (``window_floor``) comes through: -5 + 2.5 + 8 x 0.25 x preference, output 0.15-0.3
+    # where the preference is 0.4-0.8, against 0.02-0.05 without; on the table's near-uniform
+    # boosted floor (held just below threshold by the global inhibition) that gradient
+    # decides where the place forms
+    urgency_template_boost: float = 2.5
     # -- evaluation from ground truth (report), not used by the network --------------------
     angular_tolerance: float = 0.5236  # 30 deg around the relation's axis (MODEL.md 6.3)
     on_top_tolerance: float = 0.03  # target centre this close to the reference's centre
@@ -400,6 +414,11 @@ class RelationParameters:
                 "RelationParameters: template_radius must exceed preferred_distance "
                 f"({self.template_radius} <= {self.preferred_distance}); the templates "
                 "would be cut off before their preferred distance"
+            )
+        if not 0 <= self.window_floor < 1:
+            raise ValueError(
+                "RelationParameters: window_floor is the share of the preference kept outside "
+                f"the relation's window and must lie in [0, 1), got {self.window_floor}"
             )
         peak = self.resting_level + self.transform_amplitude
         if peak >= 0 or peak + self.boost_gain <= 0:

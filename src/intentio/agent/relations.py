@@ -45,7 +45,10 @@ The sub-network (:func:`build_relations`), all on one :class:`TableGrid`:
     Driven by the same search (input ``urgency``), it rises over a second or two and adds a
     growing boost to ``location``: a place that the transform leaves just short of threshold
     (at the window's rim, beside an object or the edge) forms a peak a second or two into the
-    search, before the condition of failure gives the place up.
+    search, before the condition of failure gives the place up. It boosts ``template`` too,
+    where the templates keep a floor of their preference outside the relation's window: with
+    the window blocked or off the table, the place that forms is the free one nearest the
+    ideal place, not one that noise picks anywhere on the table.
 
 Wire ``occupied`` from the objects on the table (in the agent: perception's last view), not
 from index memory's relational slices: the written location would then inhibit itself.
@@ -108,13 +111,16 @@ class SpatialRelation:
         with np.errstate(divide="ignore"):
             log_ratio = np.log(distance / p.preferred_distance)
         radial = p.radial_sigma if self.direction is not None else p.ring_radial_sigma
-        value = np.exp(-(log_ratio**2) / (2 * radial**2))
-        value = value * _inside(distance, p.object_width + p.window_margin, p.window_softness)
-        value = value * _inside(-distance, -2 * p.object_width + p.window_margin, p.window_softness)
+        preference = np.exp(-(log_ratio**2) / (2 * radial**2))
+        window = _inside(distance, p.object_width + p.window_margin, p.window_softness)
+        window = window * _inside(
+            -distance, -2 * p.object_width + p.window_margin, p.window_softness
+        )
         if self.direction is not None:
             angle = _wrapped(np.arctan2(dy, dx) - self.direction)
-            value = value * np.exp(-(angle**2) / (2 * p.angular_sigma**2))
-            value = value * _inside(-np.abs(angle), -p.window_angle, p.window_angle_softness)
+            preference = preference * np.exp(-(angle**2) / (2 * p.angular_sigma**2))
+            window = window * _inside(-np.abs(angle), -p.window_angle, p.window_angle_softness)
+        value = preference * (p.window_floor + (1 - p.window_floor) * window)
         return np.where(distance > 0, value, 0.0)
 
     def distance_to_ideal(self, offset: np.ndarray, p: RelationParameters) -> float:
@@ -326,6 +332,9 @@ def build_relations(
     )
     arch.connect(cos, failure, StaticGain(-p.failure_cos_inhibition))
     arch.connect(urgency, location, Projection((), grid.shape), StaticGain(p.urgency_boost))
+    arch.connect(
+        urgency, template, Projection((), (size, size)), StaticGain(p.urgency_template_boost)
+    )
     weights = p.template_gain * templates.reshape(count, -1).T
     inputs = {
         "relation": InputPort(
